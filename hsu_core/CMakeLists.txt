@@ -1,0 +1,1 @@
+# hsu_core: filled in by its part

@@ -1,0 +1,1 @@
+# vehicle_core: filled in by its part
