@@ -1,0 +1,294 @@
+#include "hsu/model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+
+#include "hsu/physics.hpp"
+#include "hsu/tables.hpp"
+
+namespace hsu {
+namespace {
+std::string num(double v) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.9g", v);
+    return buf;
+}
+}  // namespace
+
+HsuTables HsuTables::fromCsv(const CsvTable* floatingPiston, const CsvTable* valveResistance,
+                             const CsvTable* kinematics) {
+    HsuTables t;
+    if (floatingPiston)
+        t.floatingPiston = floatingPiston->lookup(
+            columns::transferredMass, columns::floatingPistonPosition, "floating piston y(M)");
+    if (valveResistance)
+        t.valveResistance =
+            valveResistance->lookup(columns::deltaP, columns::resistance, "valve Rv(|deltaP|)");
+    if (kinematics) {
+        t.stroke = kinematics->lookup(columns::wheelTravel, columns::stroke, "stroke x(delta)");
+        t.leverRatio = kinematics->lookup(columns::wheelTravel, columns::leverRatio,
+                                          "lever ratio dx/ddelta(delta)");
+    }
+    return t;
+}
+
+HsuModel::HsuModel(const HsuParameters& params, const HsuModelOptions& options, HsuTables tables)
+    : params_(params), options_(options), tables_(std::move(tables)) {
+    params_.validate();
+    ap1_ = pistonArea(params_);
+    deltaMax_ = hsu::maxWheelTravel(params_);
+    xMax_ = hsu::maxStroke(params_);
+    if (options_.floatingPiston == Relation::table && !tables_.floatingPiston) {
+        const auto csv = floatingPistonTable(params_, options_.floatingPistonTablePoints);
+        tables_.floatingPiston = HsuTables::fromCsv(&csv, nullptr, nullptr).floatingPiston;
+    }
+    if (options_.valve == Relation::table && !tables_.valveResistance) {
+        const auto csv = valveResistanceTable(params_, options_.valveTablePoints);
+        tables_.valveResistance = HsuTables::fromCsv(nullptr, &csv, nullptr).valveResistance;
+    }
+    if (options_.kinematics == Relation::table && (!tables_.stroke || !tables_.leverRatio)) {
+        const auto csv = kinematicsTable(params_, options_.kinematicsTablePoints);
+        auto k = HsuTables::fromCsv(nullptr, nullptr, &csv);
+        if (!tables_.stroke)
+            tables_.stroke = std::move(k.stroke);
+        if (!tables_.leverRatio)
+            tables_.leverRatio = std::move(k.leverRatio);
+    }
+}
+
+double HsuModel::floatingPistonPosition(double M) const {
+    if (options_.floatingPiston == Relation::table)
+        return (*tables_.floatingPiston)(M);
+    return floatingPistonPositionExact(chamber2Mass(M, params_), params_);
+}
+
+double HsuModel::pressure2(double M, double* perMass) const {
+    const double y = floatingPistonPosition(M);
+    const double p2 = floatingPistonPressure(y, params_);
+    if (perMass) {
+        const double dydM = options_.floatingPiston == Relation::table
+                                ? tables_.floatingPiston->derivative(M)
+                                : 1.0 / chamber2MassPerY(y, params_);
+        *perMass = floatingPistonPressurePerY(y, params_) * dydM;
+    }
+    return p2;
+}
+
+double HsuModel::valveFlowAreaSelected(double absDeltaP, double* perPressure) const {
+    if (options_.valve == Relation::table) {
+        const LookupTable& rv = *tables_.valveResistance;
+        const double r = rv(absDeltaP);
+        const double ca = 1.0 / std::sqrt(2.0 * params_.oilDensity * r);  // Rv = 1/(2 rho0 CA^2)
+        if (perPressure)
+            *perPressure = -0.5 * ca / r * rv.derivative(absDeltaP);
+        return ca;
+    }
+    if (perPressure)
+        *perPressure = valveFlowAreaPerPressure(absDeltaP, params_);
+    return valveFlowArea(absDeltaP, params_);
+}
+
+HsuOutputs HsuModel::evaluate(double x, double u, double M) const {
+    const HsuParameters& p = params_;
+    HsuOutputs o;
+    o.stroke = x;
+    o.strokeRate = u;
+    const double p1Eos = chamber1PressureEos(x, M, p);  // Eq. 6
+    o.p1 = applyCavitationFloor(p1Eos, p);
+    o.cavitating = p1Eos < p.cavitationPressure;
+    double dp2dM = 0.0;
+    o.floatingPistonPosition = floatingPistonPosition(M);
+    o.p2 = floatingPistonPressure(o.floatingPistonPosition, p);  // Eqs. 11-13
+    o.p3 = o.p2;
+    {
+        const double dydM = options_.floatingPiston == Relation::table
+                                ? tables_.floatingPiston->derivative(M)
+                                : 1.0 / chamber2MassPerY(o.floatingPistonPosition, p);
+        dp2dM = floatingPistonPressurePerY(o.floatingPistonPosition, p) * dydM;
+    }
+    o.deltaP = o.p1 - o.p2;
+    const double absDp = std::abs(o.deltaP);
+    double dca = 0.0;
+    const double ca = valveFlowAreaSelected(absDp, &dca);
+    o.massFlow = orificeMassFlow(o.deltaP, ca, p);  // Eq. 19 with the laminar regularisation
+    const double dmdotddp = orificeMassFlowPerPressure(o.deltaP, ca, dca, p);
+    const double dp1dM = o.cavitating ? 0.0 : chamber1PressureEosPerMass(x, p);
+    o.massFlowPerMass = dmdotddp * (dp1dM - dp2dM);
+    const double preOrificeArea =
+        p.dischargeCoefficient * kPi / 4 * p.preOrificeDiameter * p.preOrificeDiameter;
+    o.valveLift = options_.valve == Relation::table
+                      ? std::max(0.0, (ca - preOrificeArea) /
+                                          (p.seatDischargeCoefficient * kPi * p.valveSeatDiameter))
+                      : valveLift(absDp, p);
+    o.strutForce = strutForce(o.p1, p);
+    o.dissipatedPower = o.deltaP * o.massFlow / p.oilDensity;
+    return o;
+}
+
+ArmState HsuModel::arm(double delta) const {
+    if (!std::isfinite(delta))
+        throw std::domain_error("wheel travel " + num(delta) + " m is not finite");
+    ArmState a;
+    a.wheelTravel = delta;
+    a.beyondStop = delta < 0.0 || delta > deltaMax_;
+    const double dc = std::clamp(delta, 0.0, deltaMax_);
+    if (options_.kinematics == Relation::table) {
+        a.stroke = (*tables_.stroke)(dc);
+        a.leverRatio = (*tables_.leverRatio)(dc);
+    } else {
+        const double theta = rotationAtWheelTravel(dc, params_);
+        a.stroke = strokeAtRotation(theta, params_);
+        a.leverRatio = leverRatioAtRotation(theta, params_);
+    }
+    a.stroke = std::clamp(a.stroke, 0.0, xMax_);
+    return a;
+}
+
+HsuOutputs HsuModel::evaluateStroke(double x, double u, double M) const {
+    if (!std::isfinite(x) || !std::isfinite(u) || !std::isfinite(M))
+        throw std::domain_error("evaluateStroke: non-finite input x = " + num(x) +
+                                " m, u = " + num(u) + " m/s, M = " + num(M) + " kg");
+    HsuOutputs o = evaluate(x, u, M);
+    const double theta = rotationAtStroke(std::clamp(x, 0.0, xMax_), params_);
+    o.leverRatio = leverRatioAtRotation(theta, params_);
+    o.wheelTravel = wheelTravelAtRotation(theta, params_);
+    o.wheelTravelRate = u / o.leverRatio;
+    o.wheelForce = o.strutForce * o.leverRatio;
+    return o;
+}
+
+HsuOutputs HsuModel::evaluateWheel(double delta, double deltaRate, double M) const {
+    if (!std::isfinite(deltaRate) || !std::isfinite(M))
+        throw std::domain_error("evaluateWheel: non-finite input d delta/dt = " + num(deltaRate) +
+                                " m/s, M = " + num(M) + " kg");
+    const ArmState a = arm(delta);
+    HsuOutputs o = evaluate(a.stroke, a.beyondStop ? 0.0 : a.leverRatio * deltaRate, M);
+    o.wheelTravel = delta;
+    o.wheelTravelRate = deltaRate;
+    o.leverRatio = a.leverRatio;
+    o.stopForce = stopForce(delta, params_);
+    o.wheelForce = o.strutForce * a.leverRatio + o.stopForce;
+    return o;
+}
+
+double HsuModel::massFlow(double x, double M) const {
+    return evaluate(x, 0.0, M).massFlow;
+}
+
+double HsuModel::staticTransferredMass(double x) const {
+    const HsuParameters& p = params_;
+    // f(M) = P1_EOS(x, M) - P2(M) is strictly decreasing in M.
+    double lo, hi;
+    if (options_.floatingPiston == Relation::table) {
+        lo = tables_.floatingPiston->xMin();
+        hi = tables_.floatingPiston->xMax();
+    } else {
+        lo = -chamber2Mass(0.0, p);  // m2 -> 0
+        hi = chamber1Mass(0.0, p);   // m1 -> 0
+    }
+    auto f = [&](double M, double* df) {
+        double dp2 = 0.0;
+        const double v = chamber1PressureEos(x, M, p) - pressure2(M, &dp2);
+        if (df)
+            *df = chamber1PressureEosPerMass(x, p) - dp2;
+        return v;
+    };
+    if (options_.floatingPiston == Relation::table) {
+        if (f(lo, nullptr) < 0.0 || f(hi, nullptr) > 0.0)
+            throw std::domain_error("static point at x = " + num(x) +
+                                    " m lies outside the floating-piston table's mass range [" +
+                                    num(lo) + ", " + num(hi) + "] kg");
+    }
+    double M = std::clamp(0.0, lo + 1e-9 * (hi - lo), hi - 1e-9 * (hi - lo));
+    for (int it = 0; it < 300; ++it) {
+        double df = 0.0;
+        const double v = f(M, &df);
+        if (v > 0.0)
+            lo = M;
+        else
+            hi = M;
+        double next = M - v / df;
+        if (!(next > lo && next < hi))
+            next = 0.5 * (lo + hi);
+        const double step = std::abs(next - M);
+        M = next;
+        if (step < 1e-15 * std::max(1.0, std::abs(M)) || hi - lo < 1e-15 || v == 0.0)
+            return M;
+    }
+    throw std::runtime_error("staticTransferredMass: no convergence at x = " + num(x) + " m");
+}
+
+StaticPoint HsuModel::staticPointAt(double delta, double x, double r, double drddelta) const {
+    const HsuParameters& p = params_;
+    StaticPoint s;
+    s.wheelTravel = delta;
+    s.stroke = x;
+    s.leverRatio = r;
+    s.transferredMass = staticTransferredMass(x);
+    double dp2dM = 0.0;
+    s.pressure = pressure2(s.transferredMass, &dp2dM);
+    s.floatingPistonPosition = floatingPistonPosition(s.transferredMass);
+    s.wheelForce = s.pressure * ap1_ * r + stopForce(delta, p);
+    // Along the static curve P1(x, M(x)) = P2(M(x)):  dM/dx = dP1/dx / (dP2/dM - dP1/dM).
+    const double dMdx = chamber1PressureEosPerStroke(x, s.transferredMass, p) /
+                        (dp2dM - chamber1PressureEosPerMass(x, p));
+    const double dPdx = dp2dM * dMdx;
+    s.wheelRate = ap1_ * (dPdx * r * r + s.pressure * drddelta) + stopForcePerTravel(delta, p);
+    return s;
+}
+
+StaticPoint HsuModel::staticPointAtTravel(double delta) const {
+    if (!(delta >= 0.0 && delta <= deltaMax_))
+        throw std::domain_error("static point: wheel travel " + num(delta) + " m outside [0, " +
+                                num(deltaMax_) + "] m");
+    const ArmState a = arm(delta);
+    double slope;
+    if (options_.kinematics == Relation::table)
+        slope = tables_.leverRatio->derivative(delta);
+    else
+        slope = leverRatioSlopeAtRotation(rotationAtWheelTravel(delta, params_), params_);
+    return staticPointAt(delta, a.stroke, a.leverRatio, slope);
+}
+
+StaticPoint HsuModel::staticPointAtStroke(double x) const {
+    if (!(x >= 0.0 && x <= xMax_))
+        throw std::domain_error("static point: stroke " + num(x) + " m outside [0, " + num(xMax_) +
+                                "] m");
+    const double theta = rotationAtStroke(x, params_);
+    return staticPointAt(wheelTravelAtRotation(theta, params_), x,
+                         leverRatioAtRotation(theta, params_),
+                         leverRatioSlopeAtRotation(theta, params_));
+}
+
+StaticPoint HsuModel::staticPointForLoad(double load) const {
+    if (!std::isfinite(load))
+        throw std::domain_error("static load must be finite");
+    double lo = 0.0, hi = deltaMax_;
+    const StaticPoint sLo = staticPointAtTravel(lo), sHi = staticPointAtTravel(hi);
+    if (load < sLo.wheelForce || load > sHi.wheelForce)
+        throw std::domain_error("static load " + num(load) +
+                                " N is outside the unit's static range [" + num(sLo.wheelForce) +
+                                ", " + num(sHi.wheelForce) + "] N (full rebound .. full bump)");
+    // Safeguarded Newton on F(delta) - load, F increasing (wheel rate > 0).
+    double delta = lo + (hi - lo) * (load - sLo.wheelForce) / (sHi.wheelForce - sLo.wheelForce);
+    for (int it = 0; it < 200; ++it) {
+        const StaticPoint s = staticPointAtTravel(delta);
+        const double v = s.wheelForce - load;
+        if (v > 0.0)
+            hi = delta;
+        else
+            lo = delta;
+        double next = s.wheelRate > 0.0 ? delta - v / s.wheelRate : 0.5 * (lo + hi);
+        if (!(next > lo && next < hi))
+            next = 0.5 * (lo + hi);
+        if (std::abs(next - delta) < 1e-13 || hi - lo < 1e-13 || v == 0.0)
+            return staticPointAtTravel(next);
+        delta = next;
+    }
+    throw std::runtime_error("staticPointForLoad: no convergence for load " + num(load) + " N");
+}
+
+}  // namespace hsu

@@ -1,0 +1,268 @@
+#include "hsu/table.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <ostream>
+#include <sstream>
+
+namespace hsu {
+namespace {
+
+std::string num(double v) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.10g", v);
+    return buf;
+}
+
+std::string withUnit(double v, const std::string& unit) {
+    return unit.empty() ? num(v) : num(v) + " " + unit;
+}
+
+// Fritsch-Carlson slopes as in PCHIP (Fritsch & Butland weighted harmonic mean inside,
+// shape-preserving three-point formula at the ends).
+std::vector<double> pchipSlopes(const std::vector<double>& x, const std::vector<double>& y) {
+    const std::size_t n = x.size();
+    std::vector<double> h(n - 1), d(n - 1), m(n, 0.0);
+    for (std::size_t k = 0; k + 1 < n; ++k) {
+        h[k] = x[k + 1] - x[k];
+        d[k] = (y[k + 1] - y[k]) / h[k];
+    }
+    if (n == 2) {
+        m[0] = m[1] = d[0];
+        return m;
+    }
+    for (std::size_t k = 1; k + 1 < n; ++k) {
+        if (d[k - 1] * d[k] > 0.0) {
+            const double w1 = 2 * h[k] + h[k - 1], w2 = h[k] + 2 * h[k - 1];
+            m[k] = (w1 + w2) / (w1 / d[k - 1] + w2 / d[k]);
+        }
+    }
+    auto endSlope = [](double h0, double h1, double d0, double d1) {
+        double s = ((2 * h0 + h1) * d0 - h0 * d1) / (h0 + h1);
+        if (s * d0 <= 0.0)
+            s = 0.0;
+        else if (d0 * d1 <= 0.0 && std::abs(s) > std::abs(3 * d0))
+            s = 3 * d0;
+        return s;
+    };
+    m[0] = endSlope(h[0], h[1], d[0], d[1]);
+    m[n - 1] = endSlope(h[n - 2], h[n - 3], d[n - 2], d[n - 3]);
+    return m;
+}
+
+}  // namespace
+
+LookupTable::LookupTable(std::string name, std::vector<double> x, std::vector<double> y,
+                         std::string xUnit, std::string yUnit)
+    : name_(std::move(name)),
+      xUnit_(std::move(xUnit)),
+      yUnit_(std::move(yUnit)),
+      x_(std::move(x)),
+      y_(std::move(y)) {
+    if (x_.size() != y_.size())
+        throw TableFormatError("table '" + name_ + "': " + std::to_string(x_.size()) +
+                               " abscissae but " + std::to_string(y_.size()) + " values");
+    if (x_.size() < 2)
+        throw TableFormatError("table '" + name_ + "': needs at least 2 points, has " +
+                               std::to_string(x_.size()));
+    for (std::size_t k = 0; k < x_.size(); ++k) {
+        if (!std::isfinite(x_[k]) || !std::isfinite(y_[k]))
+            throw TableFormatError("table '" + name_ + "': point " + std::to_string(k) +
+                                   " is not finite");
+        if (k > 0 && !(x_[k] > x_[k - 1]))
+            throw TableFormatError(
+                "table '" + name_ + "': abscissa not strictly increasing at point " +
+                std::to_string(k) + " (" + num(x_[k - 1]) + " then " + num(x_[k]) + ")");
+    }
+    slope_ = pchipSlopes(x_, y_);
+}
+
+std::size_t LookupTable::interval(double x) const {
+    if (!(x >= x_.front() && x <= x_.back()))
+        throw TableRangeError("table '" + name_ + "': " + withUnit(x, xUnit_) +
+                              " is outside its range [" + withUnit(x_.front(), xUnit_) + ", " +
+                              withUnit(x_.back(), xUnit_) + "]");
+    const auto it = std::upper_bound(x_.begin(), x_.end(), x);
+    const std::size_t k = static_cast<std::size_t>(it - x_.begin());
+    return std::min(k == 0 ? 0 : k - 1, x_.size() - 2);
+}
+
+double LookupTable::evaluate(double x) const {
+    const std::size_t k = interval(x);
+    const double h = x_[k + 1] - x_[k];
+    const double t = (x - x_[k]) / h;
+    const double t2 = t * t, t3 = t2 * t;
+    return (2 * t3 - 3 * t2 + 1) * y_[k] + (t3 - 2 * t2 + t) * h * slope_[k] +
+           (-2 * t3 + 3 * t2) * y_[k + 1] + (t3 - t2) * h * slope_[k + 1];
+}
+
+double LookupTable::derivative(double x) const {
+    const std::size_t k = interval(x);
+    const double h = x_[k + 1] - x_[k];
+    const double t = (x - x_[k]) / h;
+    const double t2 = t * t;
+    return (6 * t2 - 6 * t) / h * y_[k] + (3 * t2 - 4 * t + 1) * slope_[k] +
+           (-6 * t2 + 6 * t) / h * y_[k + 1] + (3 * t2 - 2 * t) * slope_[k + 1];
+}
+
+LookupTable LookupTable::inverse(std::string name) const {
+    return LookupTable(std::move(name), y_, x_, yUnit_, xUnit_);
+}
+
+// ---- CSV ------------------------------------------------------------------------------------
+
+std::size_t CsvTable::column(std::string_view name, std::string_view tableName) const {
+    for (std::size_t k = 0; k < names.size(); ++k) {
+        if (names[k] == name)
+            return k;
+    }
+    throw TableFormatError(std::string(tableName) + ": no column '" + std::string(name) + "'");
+}
+
+LookupTable CsvTable::lookup(std::string_view xName, std::string_view yName,
+                             std::string tableName) const {
+    const std::size_t ix = column(xName, tableName), iy = column(yName, tableName);
+    return LookupTable(std::move(tableName), columns[ix], columns[iy], units[ix], units[iy]);
+}
+
+namespace {
+std::string_view trim(std::string_view s) {
+    const auto b = s.find_first_not_of(" \t\r");
+    if (b == std::string_view::npos)
+        return {};
+    const auto e = s.find_last_not_of(" \t\r");
+    return s.substr(b, e - b + 1);
+}
+std::vector<std::string_view> split(std::string_view line) {
+    std::vector<std::string_view> out;
+    std::size_t start = 0;
+    while (true) {
+        const auto pos = line.find(',', start);
+        out.push_back(trim(line.substr(start, pos == std::string_view::npos ? pos : pos - start)));
+        if (pos == std::string_view::npos)
+            break;
+        start = pos + 1;
+    }
+    return out;
+}
+}  // namespace
+
+CsvTable parseCsv(std::string_view text, std::string_view source, std::size_t minRows) {
+    CsvTable t;
+    const std::string src(source);
+    std::size_t lineNo = 0, pos = 0;
+    bool haveHeader = false;
+    while (pos <= text.size()) {
+        const auto end = text.find('\n', pos);
+        const std::string_view raw =
+            text.substr(pos, end == std::string_view::npos ? std::string_view::npos : end - pos);
+        pos = end == std::string_view::npos ? text.size() + 1 : end + 1;
+        ++lineNo;
+        const std::string_view line = trim(raw);
+        if (line.empty() || line.front() == '#')
+            continue;
+        const auto fields = split(line);
+        const std::string where = src + ":" + std::to_string(lineNo) + ": ";
+        if (!haveHeader) {
+            for (const auto f : fields) {
+                if (f.empty())
+                    throw TableFormatError(where + "empty column name in the header");
+                const auto open = f.find('[');
+                if (open != std::string_view::npos) {
+                    const auto close = f.find(']', open);
+                    if (close == std::string_view::npos)
+                        throw TableFormatError(where + "unit of column '" + std::string(f) +
+                                               "' lacks ']'");
+                    t.names.emplace_back(trim(f.substr(0, open)));
+                    t.units.emplace_back(trim(f.substr(open + 1, close - open - 1)));
+                } else {
+                    t.names.emplace_back(f);
+                    t.units.emplace_back();
+                }
+            }
+            t.columns.resize(t.names.size());
+            haveHeader = true;
+            continue;
+        }
+        if (fields.size() != t.names.size())
+            throw TableFormatError(where + "expected " + std::to_string(t.names.size()) +
+                                   " values, found " + std::to_string(fields.size()));
+        for (std::size_t k = 0; k < fields.size(); ++k) {
+            double v = 0.0;
+            const auto f = fields[k];
+            const char* first = f.data();
+            const char* last = f.data() + f.size();
+            if (!f.empty() && *first == '+')
+                ++first;
+            const auto [ptr, ec] = std::from_chars(first, last, v);
+            if (f.empty() || ec != std::errc() || ptr != last || !std::isfinite(v))
+                throw TableFormatError(where + "column '" + t.names[k] + "': '" + std::string(f) +
+                                       "' is not a finite number");
+            if (k == 0 && !t.columns[0].empty() && !(v > t.columns[0].back()))
+                throw TableFormatError(where + "column '" + t.names[0] +
+                                       "' is not strictly increasing (" + num(t.columns[0].back()) +
+                                       " then " + num(v) + ")");
+            t.columns[k].push_back(v);
+        }
+    }
+    if (!haveHeader)
+        throw TableFormatError(src + ": no header line");
+    if (t.rows() < minRows)
+        throw TableFormatError(src + ":" + std::to_string(lineNo) + ": too short, " +
+                               std::to_string(t.rows()) + " data rows, needs at least " +
+                               std::to_string(minRows));
+    return t;
+}
+
+CsvTable readCsvFile(const std::string& path, std::size_t minRows) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in)
+        throw TableFormatError(path + ": cannot open");
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    return parseCsv(ss.str(), path, minRows);
+}
+
+void writeCsv(std::ostream& out, const CsvTable& t, std::string_view comment) {
+    if (!comment.empty()) {
+        std::size_t pos = 0;
+        while (pos < comment.size()) {
+            const auto end = comment.find('\n', pos);
+            out << "# " << comment.substr(pos, end == std::string_view::npos ? end : end - pos)
+                << '\n';
+            if (end == std::string_view::npos)
+                break;
+            pos = end + 1;
+        }
+    }
+    for (std::size_t k = 0; k < t.names.size(); ++k) {
+        out << (k ? "," : "") << t.names[k];
+        if (!t.units[k].empty())
+            out << " [" << t.units[k] << "]";
+    }
+    out << '\n';
+    char buf[40];
+    for (std::size_t r = 0; r < t.rows(); ++r) {
+        for (std::size_t k = 0; k < t.columns.size(); ++k) {
+            const auto res = std::to_chars(buf, buf + sizeof buf, t.columns[k][r]);
+            if (k)
+                out << ',';
+            out.write(buf, res.ptr - buf);
+        }
+        out << '\n';
+    }
+}
+
+void writeCsvFile(const std::string& path, const CsvTable& t, std::string_view comment) {
+    std::ofstream out(path, std::ios::binary);
+    if (!out)
+        throw TableFormatError(path + ": cannot open for writing");
+    writeCsv(out, t, comment);
+    if (!out)
+        throw TableFormatError(path + ": write failed");
+}
+
+}  // namespace hsu

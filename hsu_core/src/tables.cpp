@@ -1,0 +1,96 @@
+#include "hsu/tables.hpp"
+
+#include <stdexcept>
+#include <string>
+
+#include "hsu/physics.hpp"
+
+namespace hsu {
+namespace {
+CsvTable makeTable(std::initializer_list<std::pair<std::string_view, std::string_view>> cols,
+                   std::size_t rows) {
+    CsvTable t;
+    for (const auto& [name, unit] : cols) {
+        t.names.emplace_back(name);
+        t.units.emplace_back(unit);
+        t.columns.emplace_back();
+        t.columns.back().reserve(rows);
+    }
+    return t;
+}
+void requirePoints(std::size_t points, const char* what) {
+    if (points < 2)
+        throw std::invalid_argument(std::string(what) + ": needs at least 2 points, got " +
+                                    std::to_string(points));
+}
+}  // namespace
+
+CsvTable floatingPistonTable(const HsuParameters& p, std::size_t points, double yMinFraction,
+                             double yMaxFraction) {
+    requirePoints(points, "floatingPistonTable");
+    if (!(yMinFraction > -1.0 && yMaxFraction < 1.0 && yMinFraction < yMaxFraction))
+        throw std::invalid_argument(
+            "floatingPistonTable: y range fractions must satisfy -1 < yMin < yMax < 1, got " +
+            std::to_string(yMinFraction) + ", " + std::to_string(yMaxFraction));
+    p.validate();
+    CsvTable t = makeTable({{columns::transferredMass, "kg"},
+                            {columns::floatingPistonPosition, "m"},
+                            {columns::chamber2Mass, "kg"},
+                            {columns::pressure2, "Pa"}},
+                           points);
+    const double yLo = yMinFraction * p.oilLength2, yHi = yMaxFraction * p.gasLength;
+    const double m20 = chamber2Mass(0.0, p);
+    for (std::size_t k = 0; k < points; ++k) {
+        const double y =
+            yLo + (yHi - yLo) * static_cast<double>(k) / static_cast<double>(points - 1);
+        const double m2 = chamber2MassAt(y, p);  // Eq. 15
+        t.columns[0].push_back(m2 - m20);
+        t.columns[1].push_back(y);
+        t.columns[2].push_back(m2);
+        t.columns[3].push_back(floatingPistonPressure(y, p));
+    }
+    return t;
+}
+
+CsvTable valveResistanceTable(const HsuParameters& p, std::size_t points, double maxDeltaP) {
+    requirePoints(points, "valveResistanceTable");
+    if (!(maxDeltaP > 0.0))
+        throw std::invalid_argument("valveResistanceTable: maxDeltaP must be > 0");
+    p.validate();
+    CsvTable t = makeTable({{columns::deltaP, "Pa"},
+                            {columns::resistance, "Pa*s^2/kg^2"},
+                            {columns::lift, "m"},
+                            {columns::flowArea, "m^2"}},
+                           points);
+    for (std::size_t k = 0; k < points; ++k) {
+        const double dp = maxDeltaP * static_cast<double>(k) / static_cast<double>(points - 1);
+        t.columns[0].push_back(dp);
+        t.columns[1].push_back(valveResistance(dp, p));  // Eq. 19
+        t.columns[2].push_back(valveLift(dp, p));        // Eq. 17'
+        t.columns[3].push_back(valveFlowArea(dp, p));
+    }
+    return t;
+}
+
+CsvTable kinematicsTable(const HsuParameters& p, std::size_t points) {
+    requirePoints(points, "kinematicsTable");
+    p.validate();
+    CsvTable t = makeTable({{columns::wheelTravel, "m"},
+                            {columns::stroke, "m"},
+                            {columns::leverRatio, "1"},
+                            {columns::rotation, "rad"},
+                            {columns::armAngle, "rad"}},
+                           points);
+    for (std::size_t k = 0; k < points; ++k) {
+        const double theta =
+            p.armRotationMax * static_cast<double>(k) / static_cast<double>(points - 1);
+        t.columns[0].push_back(wheelTravelAtRotation(theta, p));
+        t.columns[1].push_back(strokeAtRotation(theta, p));
+        t.columns[2].push_back(leverRatioAtRotation(theta, p));  // Eq. 22
+        t.columns[3].push_back(theta);
+        t.columns[4].push_back(armAngleAtRotation(theta, p));
+    }
+    return t;
+}
+
+}  // namespace hsu
