@@ -460,6 +460,20 @@ def plot(tables: dict, path: Path) -> None:
     fig.savefig(path, dpi=110)
 
 
+# The old single-stage baseline of physics.md section 6/8 (Eq. 17, Cd = 0.7, Psp = 20 bar, kv = 7.54e5)
+BASELINE = HsuParams(Cd=0.7, Cd_s=0.7, Psp=20.0e5, kv=7.54e5, h1=-1.0)
+
+
+def baseline_check() -> None:
+    """Print max |dP| and the cavitation share for the single-stage baseline (physics.md section 8)."""
+    for case in RIG_CASES[:3]:
+        model, sol, table = run_rig(case, params=BASELINE)
+        s = summary(case, model, sol, table)
+        print(f"baseline {case.name}: max|dP| = {s['max_abs_deltaP_fine_Pa'] / BAR:.2f} bar, "
+              f"last-cycle loop energy = {s['loop_energy_last_cycle_J']:.1f} J, "
+              f"share P1 < 1 bar = {100 * s['share_p1_below_1bar']:.1f} %")
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--out", type=Path, required=True, help="output folder for the CSV files and PNG")
@@ -467,7 +481,12 @@ def main(argv=None) -> int:
     ap.add_argument("--summary-only", action="store_true", help="do not write files, print figures")
     ap.add_argument("--convergence", action="store_true",
                     help="also rerun each case at rtol 1e-8 and print the max strutForce difference")
+    ap.add_argument("--baseline-check", action="store_true",
+                    help="only print the figures of the old single-stage baseline valve")
     args = ap.parse_args(argv)
+    if args.baseline_check:
+        baseline_check()
+        return 0
     args.out.mkdir(parents=True, exist_ok=True)
     tables = {}
     for case in RIG_CASES:
