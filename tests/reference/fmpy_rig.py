@@ -91,7 +91,11 @@ def main(argv=None) -> int:
 
     ref = read_csv(args.csv)
     t_end = args.stop_time if args.stop_time is not None else float(ref["t_s"][-1])
-    md = read_model_description(str(args.fmu))
+    try:
+        md = read_model_description(str(args.fmu))
+    except Exception as exc:  # fmpy.model_description.ValidationError, zip or XML errors
+        print(f"fmpy_rig: {args.fmu}: cannot read modelDescription.xml: {exc}", file=sys.stderr)
+        return 2
     names = {v.name for v in md.modelVariables}
     needed = ["rigMode", "preOrificeDiameter", "stroke", "strokeRate"] + [n for n, _ in COMPARED]
     missing = [n for n in needed if n not in names]
