@@ -1,0 +1,30 @@
+# Tests of the co-simulation master (tools/cosim). Test names start with "Cosim".
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(COSIM_TEST_LIBZIP REQUIRED IMPORTED_TARGET libzip)
+
+# Test FMU binaries (FMI 2.0 C API only): the two halves of a two-mass oscillator, and a copy
+# of the mass without fmi2DoStep.
+function(cosim_test_fmu target output)
+    add_library(${target} MODULE fmus/two_mass.cpp)
+    target_link_libraries(${target} PRIVATE fmi2_api)
+    target_compile_definitions(${target} PRIVATE ${ARGN})
+    set_target_properties(${target} PROPERTIES PREFIX "" OUTPUT_NAME ${output}
+        LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/fmu_bin/${target}
+        CXX_VISIBILITY_PRESET hidden)
+endfunction()
+cosim_test_fmu(cosim_test_mass mass TEST_FMU_MASS "TEST_FMU_GUID=\"{6d1f4a0c-mass-0001}\"")
+cosim_test_fmu(cosim_test_coupler coupler TEST_FMU_COUPLER
+    "TEST_FMU_GUID=\"{6d1f4a0c-coupler-0001}\"")
+cosim_test_fmu(cosim_test_nodostep mass TEST_FMU_MASS TEST_FMU_OMIT_DOSTEP
+    "TEST_FMU_GUID=\"{6d1f4a0c-mass-0001}\"")
+
+add_executable(cosim_tests
+    test_loading.cpp
+)
+target_link_libraries(cosim_tests PRIVATE cosim PkgConfig::COSIM_TEST_LIBZIP GTest::gtest_main)
+add_dependencies(cosim_tests cosim_test_mass cosim_test_coupler cosim_test_nodostep)
+target_compile_definitions(cosim_tests PRIVATE
+    COSIM_TEST_MASS_SO="$<TARGET_FILE:cosim_test_mass>"
+    COSIM_TEST_COUPLER_SO="$<TARGET_FILE:cosim_test_coupler>"
+    COSIM_TEST_NODOSTEP_SO="$<TARGET_FILE:cosim_test_nodostep>")
+gtest_discover_tests(cosim_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,214 @@
+// Helpers for the master's tests: zip archives written with libzip, the test FMUs' model
+// descriptions, and sandbox folders.
+#pragma once
+
+#include <zip.h>
+
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace cosim::test {
+
+namespace fs = std::filesystem;
+
+struct ZipEntry {
+    std::string name;
+    std::string data;
+    std::optional<unsigned> unixMode;  ///< e.g. 0120777 for a symbolic link
+};
+
+inline std::string readAll(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+inline void writeText(const fs::path& p, const std::string& text) {
+    std::ofstream out(p, std::ios::binary);
+    out << text;
+}
+
+inline void writeZip(const fs::path& archive, const std::vector<ZipEntry>& entries) {
+    int error = 0;
+    zip_t* z = zip_open(archive.c_str(), ZIP_CREATE | ZIP_TRUNCATE, &error);
+    if (z == nullptr) {
+        throw std::runtime_error("zip_open failed for " + archive.string());
+    }
+    for (const auto& e : entries) {
+        // libzip keeps the buffer until zip_close: copy it into memory it frees itself.
+        void* copy = std::malloc(e.data.size() + 1);
+        std::memcpy(copy, e.data.data(), e.data.size());
+        zip_source_t* src = zip_source_buffer(z, copy, e.data.size(), 1);
+        const zip_int64_t index =
+            e.name.back() == '/' && e.data.empty()
+                ? zip_dir_add(z, e.name.substr(0, e.name.size() - 1).c_str(), ZIP_FL_ENC_UTF_8)
+                : zip_file_add(z, e.name.c_str(), src, ZIP_FL_ENC_UTF_8 | ZIP_FL_OVERWRITE);
+        if (index < 0) {
+            zip_source_free(src);
+            throw std::runtime_error("zip_file_add failed for " + e.name + ": " + zip_strerror(z));
+        }
+        if (e.name.back() == '/' && e.data.empty()) {
+            zip_source_free(src);
+        }
+        if (e.unixMode) {
+            zip_file_set_external_attributes(z, static_cast<zip_uint64_t>(index), 0, ZIP_OPSYS_UNIX,
+                                             *e.unixMode << 16);
+        }
+    }
+    if (zip_close(z) != 0) {
+        throw std::runtime_error("zip_close failed for " + archive.string());
+    }
+}
+
+/// Every path below `root` (relative, with a trailing '/' for folders).
+inline std::set<std::string> listTree(const fs::path& root) {
+    std::set<std::string> out;
+    for (const auto& e : fs::recursive_directory_iterator(root)) {
+        out.insert(fs::relative(e.path(), root).string() + (e.is_directory() ? "/" : ""));
+    }
+    return out;
+}
+
+/// A fresh folder under the build tree's test area, removed afterwards.
+class Sandbox {
+  public:
+    explicit Sandbox(const std::string& name) {
+        root_ = fs::temp_directory_path() / ("cosim-test " + name + " %41");
+        fs::remove_all(root_);
+        fs::create_directories(root_ / "tmp");
+        fs::create_directories(root_ / "in");
+        const char* old = std::getenv("TMPDIR");
+        if (old != nullptr) {
+            oldTmp_ = old;
+        }
+        setenv("TMPDIR", (root_ / "tmp").c_str(), 1);
+    }
+    ~Sandbox() {
+        if (oldTmp_) {
+            setenv("TMPDIR", oldTmp_->c_str(), 1);
+        } else {
+            unsetenv("TMPDIR");
+        }
+        std::error_code ec;
+        fs::remove_all(root_, ec);
+    }
+    const fs::path& root() const { return root_; }
+    fs::path in(const std::string& file) const { return root_ / "in" / file; }
+    fs::path tmp() const { return root_ / "tmp"; }
+
+  private:
+    fs::path root_;
+    std::optional<std::string> oldTmp_;
+};
+
+// ---- the test FMUs (tests/cosim/fmus/two_mass.cpp) ----
+
+inline const char* kMassGuid = "{6d1f4a0c-mass-0001}";
+inline const char* kCouplerGuid = "{6d1f4a0c-coupler-0001}";
+
+enum class Kind { mass, coupler };
+
+struct FmuOptions {
+    std::string guid;  ///< empty: the binary's own
+    std::string fmiVersion = "2.0";
+    std::string binaryPath;  ///< empty: the kind's binary
+    std::string extraVariablesXml;
+    std::vector<std::string> dropVariables;
+    std::string prolog;  ///< text inserted before the root element
+};
+
+inline std::string modelDescriptionXml(Kind kind, const FmuOptions& o = {}) {
+    const std::string id = kind == Kind::mass ? "mass" : "coupler";
+    const std::string guid =
+        !o.guid.empty() ? o.guid : (kind == Kind::mass ? kMassGuid : kCouplerGuid);
+    struct Var {
+        const char* name;
+        int vr;
+        const char* causality;
+        const char* variability;
+        const char* unit;
+        const char* start;
+    };
+    std::vector<Var> vars;
+    if (kind == Kind::mass) {
+        vars = {{"mass", 0, "parameter", "fixed", "kg", "1"},
+                {"x0", 1, "parameter", "fixed", "m", "0"},
+                {"v0", 2, "parameter", "fixed", "m/s", "0"},
+                {"failAt", 3, "parameter", "fixed", "s", "-1"},
+                {"force", 4, "input", "continuous", "N", "0"},
+                {"x", 5, "output", "continuous", "m", nullptr},
+                {"v", 6, "output", "continuous", "m/s", nullptr}};
+    } else {
+        vars = {{"mass", 0, "parameter", "fixed", "kg", "1"},
+                {"x0", 1, "parameter", "fixed", "m", "0"},
+                {"v0", 2, "parameter", "fixed", "m/s", "0"},
+                {"failAt", 3, "parameter", "fixed", "s", "-1"},
+                {"stiffness", 4, "parameter", "fixed", "N/m", "0"},
+                {"damping", 5, "parameter", "fixed", "N.s/m", "0"},
+                {"x1", 6, "input", "continuous", "m", "0"},
+                {"v1", 7, "input", "continuous", "m/s", "0"},
+                {"force1", 8, "output", "continuous", "N", nullptr},
+                {"x", 9, "output", "continuous", "m", nullptr},
+                {"v", 10, "output", "continuous", "m/s", nullptr}};
+    }
+    std::ostringstream s;
+    s << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n" << o.prolog;
+    s << "<fmiModelDescription fmiVersion=\"" << o.fmiVersion << "\" modelName=\"" << id
+      << "\" guid=\"" << guid << "\" generationTool=\"cosim tests\">\n";
+    s << "  <CoSimulation modelIdentifier=\"" << id
+      << "\" canHandleVariableCommunicationStepSize=\"true\" canInterpolateInputs=\"true\" "
+         "maxOutputDerivativeOrder=\"1\"/>\n";
+    s << "  <DefaultExperiment startTime=\"0\" stopTime=\"1\" stepSize=\"0.001\"/>\n";
+    s << "  <ModelVariables>\n";
+    for (const auto& v : vars) {
+        bool dropped = false;
+        for (const auto& d : o.dropVariables) {
+            dropped = dropped || d == v.name;
+        }
+        if (dropped) {
+            continue;
+        }
+        s << "    <ScalarVariable name=\"" << v.name << "\" valueReference=\"" << v.vr
+          << "\" causality=\"" << v.causality << "\" variability=\"" << v.variability << "\"";
+        if (std::string(v.causality) == "output") {
+            s << " initial=\"calculated\"";
+        }
+        s << "><Real unit=\"" << v.unit << "\"";
+        if (v.start != nullptr) {
+            s << " start=\"" << v.start << "\"";
+        }
+        s << "/></ScalarVariable>\n";
+    }
+    s << o.extraVariablesXml;
+    s << "  </ModelVariables>\n  <ModelStructure/>\n</fmiModelDescription>\n";
+    return s.str();
+}
+
+inline std::string binaryOf(Kind kind) {
+    return kind == Kind::mass ? COSIM_TEST_MASS_SO : COSIM_TEST_COUPLER_SO;
+}
+
+/// Entries of a well-formed test FMU.
+inline std::vector<ZipEntry> fmuEntries(Kind kind, const FmuOptions& o = {}) {
+    const std::string id = kind == Kind::mass ? "mass" : "coupler";
+    return {{"modelDescription.xml", modelDescriptionXml(kind, o), std::nullopt},
+            {"binaries/linux64/" + id + ".so",
+             readAll(o.binaryPath.empty() ? binaryOf(kind) : o.binaryPath), 0100755u},
+            {"resources/marker.txt", "resources are here\n", 0100644u}};
+}
+
+inline fs::path makeFmu(const fs::path& file, Kind kind, const FmuOptions& o = {}) {
+    writeZip(file, fmuEntries(kind, o));
+    return file;
+}
+
+}  // namespace cosim::test

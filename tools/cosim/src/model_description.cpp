@@ -1,0 +1,296 @@
+#include "cosim/model_description.hpp"
+
+#include <set>
+#include <utility>
+
+#include <fmt/format.h>
+
+#include "cosim/error.hpp"
+#include "cosim/xml.hpp"
+
+namespace cosim {
+
+std::string_view toString(VarType t) {
+    switch (t) {
+        case VarType::Real:
+            return "Real";
+        case VarType::Integer:
+            return "Integer";
+        case VarType::Boolean:
+            return "Boolean";
+        case VarType::String:
+            return "String";
+        case VarType::Enumeration:
+            return "Enumeration";
+    }
+    return "?";
+}
+
+std::string_view toString(Causality c) {
+    switch (c) {
+        case Causality::parameter:
+            return "parameter";
+        case Causality::calculatedParameter:
+            return "calculatedParameter";
+        case Causality::input:
+            return "input";
+        case Causality::output:
+            return "output";
+        case Causality::local:
+            return "local";
+        case Causality::independent:
+            return "independent";
+    }
+    return "?";
+}
+
+std::string_view toString(Variability v) {
+    switch (v) {
+        case Variability::constant:
+            return "constant";
+        case Variability::fixed:
+            return "fixed";
+        case Variability::tunable:
+            return "tunable";
+        case Variability::discrete:
+            return "discrete";
+        case Variability::continuous:
+            return "continuous";
+    }
+    return "?";
+}
+
+const ScalarVariable* ModelDescription::find(std::string_view name) const {
+    for (const auto& v : variables) {
+        if (v.name == name) {
+            return &v;
+        }
+    }
+    return nullptr;
+}
+
+const ScalarVariable& ModelDescription::at(std::string_view name) const {
+    if (const auto* v = find(name)) {
+        return *v;
+    }
+    throw Error(fmt::format("{}: no variable '{}' in the model description", source, name));
+}
+
+const ScalarVariable& ModelDescription::require(std::string_view name, VarType type,
+                                                std::initializer_list<Causality> causalities,
+                                                const char* unit) const {
+    const ScalarVariable& v = at(name);
+    if (v.type != type) {
+        throw Error(fmt::format("{}: variable '{}' is {}, expected {}", source, name,
+                                toString(v.type), toString(type)));
+    }
+    bool causalityOk = causalities.size() == 0;
+    std::string wanted;
+    for (Causality c : causalities) {
+        causalityOk = causalityOk || v.causality == c;
+        wanted += (wanted.empty() ? "" : " or ") + std::string(toString(c));
+    }
+    if (!causalityOk) {
+        throw Error(fmt::format("{}: variable '{}' has causality {}, expected {}", source, name,
+                                toString(v.causality), wanted));
+    }
+    if (unit != nullptr && v.unit != unit) {
+        throw Error(fmt::format("{}: variable '{}' has unit '{}', expected '{}'", source, name,
+                                v.unit, unit));
+    }
+    return v;
+}
+
+namespace {
+
+bool boolAttr(const xmlNode* n, const char* attr, const std::string& source) {
+    const auto text = xml::attribute(n, attr);
+    if (!text) {
+        return false;
+    }
+    const auto b = xml::toBool(*text);
+    if (!b) {
+        throw Error(fmt::format("{}: attribute {}=\"{}\" is not a boolean", source, attr, *text));
+    }
+    return *b;
+}
+
+std::optional<double> realAttr(const xmlNode* n, const char* attr, const std::string& source) {
+    const auto text = xml::attribute(n, attr);
+    if (!text) {
+        return std::nullopt;
+    }
+    const auto d = xml::toDouble(*text);
+    if (!d) {
+        throw Error(fmt::format("{}: attribute {}=\"{}\" is not a number", source, attr, *text));
+    }
+    return d;
+}
+
+Causality parseCausality(const std::string& s, const std::string& source, const std::string& var) {
+    static const std::pair<const char*, Causality> table[] = {
+        {"parameter", Causality::parameter},
+        {"calculatedParameter", Causality::calculatedParameter},
+        {"input", Causality::input},
+        {"output", Causality::output},
+        {"local", Causality::local},
+        {"independent", Causality::independent}};
+    for (const auto& [text, c] : table) {
+        if (s == text) {
+            return c;
+        }
+    }
+    throw Error(fmt::format("{}: variable '{}': unknown causality '{}'", source, var, s));
+}
+
+Variability parseVariability(const std::string& s, const std::string& source,
+                             const std::string& var) {
+    static const std::pair<const char*, Variability> table[] = {
+        {"constant", Variability::constant},
+        {"fixed", Variability::fixed},
+        {"tunable", Variability::tunable},
+        {"discrete", Variability::discrete},
+        {"continuous", Variability::continuous}};
+    for (const auto& [text, v] : table) {
+        if (s == text) {
+            return v;
+        }
+    }
+    throw Error(fmt::format("{}: variable '{}': unknown variability '{}'", source, var, s));
+}
+
+}  // namespace
+
+ModelDescription parseModelDescription(std::string_view text, std::string_view sourceName) {
+    const std::string source(sourceName);
+    const xml::Document doc = xml::parse(text, source);
+    const xmlNode* root = xmlDocGetRootElement(doc.get());
+    if (xml::name(root) != "fmiModelDescription") {
+        throw Error(
+            fmt::format("{}: root element <{}> is not <fmiModelDescription>: not an FMI "
+                        "model description",
+                        source, xml::name(root)));
+    }
+    ModelDescription md;
+    md.source = source;
+    md.fmiVersion = xml::attribute(root, "fmiVersion").value_or("");
+    if (md.fmiVersion != "2.0") {
+        throw Error(
+            fmt::format("{}: fmiVersion=\"{}\": only FMI 2.0 is supported", source, md.fmiVersion));
+    }
+    md.modelName = xml::attribute(root, "modelName").value_or("");
+    md.guid = xml::attribute(root, "guid").value_or("");
+    md.description = xml::attribute(root, "description").value_or("");
+    md.generationTool = xml::attribute(root, "generationTool").value_or("");
+    if (md.guid.empty()) {
+        throw Error(fmt::format("{}: missing guid attribute", source));
+    }
+    const xmlNode* cs = xml::child(root, "CoSimulation");
+    if (cs == nullptr) {
+        throw Error(fmt::format("{}: no <CoSimulation> element: not a Co-Simulation FMU", source));
+    }
+    auto& caps = md.coSimulation;
+    caps.modelIdentifier = xml::attribute(cs, "modelIdentifier").value_or("");
+    if (caps.modelIdentifier.empty() ||
+        caps.modelIdentifier.find_first_of("/\\.") != std::string::npos) {
+        throw Error(
+            fmt::format("{}: CoSimulation modelIdentifier=\"{}\" is missing or not a plain "
+                        "file name",
+                        source, caps.modelIdentifier));
+    }
+    caps.needsExecutionTool = boolAttr(cs, "needsExecutionTool", source);
+    caps.canHandleVariableCommunicationStepSize =
+        boolAttr(cs, "canHandleVariableCommunicationStepSize", source);
+    caps.canInterpolateInputs = boolAttr(cs, "canInterpolateInputs", source);
+    if (const auto order = xml::attribute(cs, "maxOutputDerivativeOrder")) {
+        const auto v = xml::toInteger(*order);
+        if (!v || *v < 0 || *v > 100) {
+            throw Error(fmt::format("{}: maxOutputDerivativeOrder=\"{}\" is not a small integer",
+                                    source, *order));
+        }
+        caps.maxOutputDerivativeOrder = static_cast<int>(*v);
+    }
+    caps.canRunAsynchronuously = boolAttr(cs, "canRunAsynchronuously", source);
+    caps.canBeInstantiatedOnlyOncePerProcess =
+        boolAttr(cs, "canBeInstantiatedOnlyOncePerProcess", source);
+    caps.canNotUseMemoryManagementFunctions =
+        boolAttr(cs, "canNotUseMemoryManagementFunctions", source);
+    caps.canGetAndSetFMUstate = boolAttr(cs, "canGetAndSetFMUstate", source);
+    caps.canSerializeFMUstate = boolAttr(cs, "canSerializeFMUstate", source);
+    caps.providesDirectionalDerivative = boolAttr(cs, "providesDirectionalDerivative", source);
+
+    if (const xmlNode* de = xml::child(root, "DefaultExperiment")) {
+        md.defaultExperiment.startTime = realAttr(de, "startTime", source);
+        md.defaultExperiment.stopTime = realAttr(de, "stopTime", source);
+        md.defaultExperiment.tolerance = realAttr(de, "tolerance", source);
+        md.defaultExperiment.stepSize = realAttr(de, "stepSize", source);
+    }
+
+    const xmlNode* mv = xml::child(root, "ModelVariables");
+    if (mv == nullptr) {
+        throw Error(fmt::format("{}: no <ModelVariables> element", source));
+    }
+    std::set<std::string> names;
+    for (const xmlNode* n = mv->children; n != nullptr; n = n->next) {
+        if (xml::name(n) != "ScalarVariable") {
+            continue;
+        }
+        ScalarVariable v;
+        v.name = xml::attribute(n, "name").value_or("");
+        if (v.name.empty()) {
+            throw Error(fmt::format("{}: line {}: ScalarVariable without a name", source, n->line));
+        }
+        if (!names.insert(v.name).second) {
+            throw Error(fmt::format("{}: variable '{}' is declared twice", source, v.name));
+        }
+        const auto vr = xml::attribute(n, "valueReference");
+        const auto vrValue = vr ? xml::toInteger(*vr) : std::nullopt;
+        if (!vrValue || *vrValue < 0 || *vrValue > 0xFFFFFFFFll) {
+            throw Error(
+                fmt::format("{}: variable '{}': missing or bad valueReference", source, v.name));
+        }
+        v.valueReference = static_cast<fmi2ValueReference>(*vrValue);
+        v.causality =
+            parseCausality(xml::attribute(n, "causality").value_or("local"), source, v.name);
+        v.variability = parseVariability(xml::attribute(n, "variability").value_or("continuous"),
+                                         source, v.name);
+        v.initial = xml::attribute(n, "initial").value_or("");
+        v.description = xml::attribute(n, "description").value_or("");
+        const xmlNode* typeNode = nullptr;
+        for (const xmlNode* c = n->children; c != nullptr; c = c->next) {
+            if (c->type == XML_ELEMENT_NODE) {
+                typeNode = c;
+                break;
+            }
+        }
+        const std::string_view typeName = xml::name(typeNode);
+        if (typeName == "Real") {
+            v.type = VarType::Real;
+            v.unit = xml::attribute(typeNode, "unit").value_or("");
+            v.displayUnit = xml::attribute(typeNode, "displayUnit").value_or("");
+        } else if (typeName == "Integer") {
+            v.type = VarType::Integer;
+        } else if (typeName == "Boolean") {
+            v.type = VarType::Boolean;
+        } else if (typeName == "String") {
+            v.type = VarType::String;
+        } else if (typeName == "Enumeration") {
+            v.type = VarType::Enumeration;
+        } else {
+            throw Error(
+                fmt::format("{}: variable '{}': no type element (Real, Integer, Boolean, "
+                            "String or Enumeration)",
+                            source, v.name));
+        }
+        v.start = xml::attribute(typeNode, "start");
+        md.variables.push_back(std::move(v));
+    }
+    return md;
+}
+
+ModelDescription readModelDescription(const std::filesystem::path& file) {
+    const std::string text = xml::readFile(file.string(), kMaxModelDescriptionBytes);
+    return parseModelDescription(text, file.string());
+}
+
+}  // namespace cosim
