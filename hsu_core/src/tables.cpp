@@ -1,7 +1,9 @@
 #include "hsu/tables.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "hsu/physics.hpp"
 
@@ -23,6 +25,53 @@ void requirePoints(std::size_t points, const char* what) {
         throw std::invalid_argument(std::string(what) + ": needs at least 2 points, got " +
                                     std::to_string(points));
 }
+// Uniform grid on [0, maxDeltaP] plus a geometric refinement (step/2 ... step/256) on both sides
+// of each kink of h(|dP|) (crack, first-stage stop, second-stage start, hmax), so that the C1
+// interpolant of the kinked Rv stays within 0.1 % of its range next to the kinks.
+std::vector<double> valveTableGrid(const HsuParameters& p, std::size_t points, double maxDeltaP) {
+    const double step = maxDeltaP / static_cast<double>(points - 1);
+    std::vector<double> grid;
+    for (std::size_t k = 0; k < points; ++k)
+        grid.push_back(maxDeltaP * static_cast<double>(k) / static_cast<double>(points - 1));
+    const double as = valveSeatArea(p);
+    std::vector<double> kinks{p.valveCrackPressure};
+    if (p.twoStageValve()) {
+        kinks.push_back(p.valveCrackPressure + p.valveSpringRate * p.valveFirstStageLift / as);
+        kinks.push_back(p.valveSecondStagePressure);
+        kinks.push_back(p.valveSecondStagePressure + p.valveSecondStageSpringRate *
+                                                         (p.valveMaxLift - p.valveFirstStageLift) /
+                                                         as);
+        // where the second stage overtakes a first stage still rising: h1 + (P - P2nd) as/kv2 =
+        // (P - Psp) as/kv
+        const double den = as / p.valveSpringRate - as / p.valveSecondStageSpringRate;
+        if (den != 0.0)
+            kinks.push_back((p.valveFirstStageLift -
+                             p.valveSecondStagePressure * as / p.valveSecondStageSpringRate +
+                             p.valveCrackPressure * as / p.valveSpringRate) /
+                            den);
+    } else {
+        kinks.push_back(p.valveCrackPressure + p.valveSpringRate * p.valveMaxLift / as);
+    }
+    for (const double pk : kinks) {
+        if (!(pk > 0.0 && pk < maxDeltaP))
+            continue;
+        grid.push_back(pk);
+        for (double d = step / 2; d > step / 300; d /= 2) {
+            if (pk - d > 0.0)
+                grid.push_back(pk - d);
+            if (pk + d < maxDeltaP)
+                grid.push_back(pk + d);
+        }
+    }
+    std::sort(grid.begin(), grid.end());
+    std::vector<double> out;
+    for (const double g : grid) {
+        if (out.empty() || g - out.back() > 1e-6 * step)
+            out.push_back(g);
+    }
+    return out;
+}
+
 }  // namespace
 
 CsvTable floatingPistonTable(const HsuParameters& p, std::size_t points, double yMinFraction,
@@ -62,8 +111,7 @@ CsvTable valveResistanceTable(const HsuParameters& p, std::size_t points, double
                             {columns::lift, "m"},
                             {columns::flowArea, "m^2"}},
                            points);
-    for (std::size_t k = 0; k < points; ++k) {
-        const double dp = maxDeltaP * static_cast<double>(k) / static_cast<double>(points - 1);
+    for (const double dp : valveTableGrid(p, points, maxDeltaP)) {
         t.columns[0].push_back(dp);
         t.columns[1].push_back(valveResistance(dp, p));  // Eq. 19
         t.columns[2].push_back(valveLift(dp, p));        // Eq. 17'

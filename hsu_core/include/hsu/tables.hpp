@@ -11,7 +11,7 @@ namespace hsu {
 CsvTable floatingPistonTable(const HsuParameters& p, std::size_t points = 4000,
                              double yMinFraction = -0.6, double yMaxFraction = 0.97);
 /// Fig. 5 / Eq. 19: columns deltaP [Pa], Rv [Pa*s^2/kg^2], h [m], CA [m^2] on a uniform grid
-/// 0 .. maxDeltaP (default 1500 bar, 0.1 bar step).
+/// 0 .. maxDeltaP (default 1500 bar, 0.1 bar step) refined geometrically next to the kinks of h.
 CsvTable valveResistanceTable(const HsuParameters& p, std::size_t points = 15001,
                               double maxDeltaP_Pa = 1500e5);
 /// Figs 12-13: columns delta [m], x [m], dxddelta [1], theta [rad], alpha [rad] on a uniform
