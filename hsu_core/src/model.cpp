@@ -35,6 +35,52 @@ HsuTables HsuTables::fromCsv(const CsvTable* floatingPiston, const CsvTable* val
     return t;
 }
 
+LookupTable HsuTables::valveCharacteristicFromCsv(const CsvTable& csv, double rho0,
+                                                  std::string_view source) {
+    const std::string src(source);
+    const std::size_t ip = csv.column(columns::deltaP, src);
+    std::vector<double> flow;
+    bool haveMass = false;
+    for (std::size_t k = 0; k < csv.names.size(); ++k)
+        haveMass |= csv.names[k] == "massFlow";
+    if (haveMass) {
+        flow = csv.columns[csv.column("massFlow", src)];
+    } else {
+        flow = csv.columns[csv.column("volumeFlow", src)];
+        for (double& q : flow)
+            q *= rho0;
+    }
+    std::vector<double> dp = csv.columns[ip];
+    for (std::size_t k = 1; k < flow.size(); ++k) {
+        if (flow[k] < flow[k - 1])
+            throw TableFormatError(src +
+                                   ": valve characteristic: flow decreases with deltaP at row " +
+                                   std::to_string(k + 1));
+    }
+    if (dp.front() >= 0.0) {
+        if (dp.front() == 0.0 && flow.front() != 0.0)
+            throw TableFormatError(src +
+                                   ": valve characteristic: flow at deltaP = 0 must be 0, is " +
+                                   num(flow.front()));
+        std::vector<double> x, y;
+        for (std::size_t k = dp.size(); k-- > 0;) {
+            if (dp[k] == 0.0)
+                continue;
+            x.push_back(-dp[k]);
+            y.push_back(-flow[k]);
+        }
+        if (dp.front() > 0.0) {  // no explicit zero: add it
+            x.push_back(0.0);
+            y.push_back(0.0);
+        }
+        x.insert(x.end(), dp.begin(), dp.end());
+        y.insert(y.end(), flow.begin(), flow.end());
+        dp = std::move(x);
+        flow = std::move(y);
+    }
+    return LookupTable("valve characteristic " + src, std::move(dp), std::move(flow), "Pa", "kg/s");
+}
+
 HsuModel::HsuModel(const HsuParameters& params, const HsuModelOptions& options, HsuTables tables)
     : params_(params), options_(options), tables_(std::move(tables)) {
     params_.validate();
@@ -111,18 +157,25 @@ HsuOutputs HsuModel::evaluate(double x, double u, double M) const {
     }
     o.deltaP = o.p1 - o.p2;
     const double absDp = std::abs(o.deltaP);
-    double dca = 0.0;
-    const double ca = valveFlowAreaSelected(absDp, &dca);
-    o.massFlow = orificeMassFlow(o.deltaP, ca, p);  // Eq. 19 with the laminar regularisation
-    const double dmdotddp = orificeMassFlowPerPressure(o.deltaP, ca, dca, p);
+    double dmdotddp = 0.0;
+    if (tables_.valveCharacteristic) {  // measured characteristic replaces the valve law
+        o.massFlow = (*tables_.valveCharacteristic)(o.deltaP);
+        dmdotddp = tables_.valveCharacteristic->derivative(o.deltaP);
+        o.valveLift = 0.0;
+    } else {
+        double dca = 0.0;
+        const double ca = valveFlowAreaSelected(absDp, &dca);
+        o.massFlow = orificeMassFlow(o.deltaP, ca, p);  // Eq. 19 with the laminar regularisation
+        dmdotddp = orificeMassFlowPerPressure(o.deltaP, ca, dca, p);
+        const double preOrificeArea =
+            p.dischargeCoefficient * kPi / 4 * p.preOrificeDiameter * p.preOrificeDiameter;
+        o.valveLift = options_.valve == Relation::table
+                          ? std::max(0.0, (ca - preOrificeArea) / (p.seatDischargeCoefficient *
+                                                                   kPi * p.valveSeatDiameter))
+                          : valveLift(absDp, p);
+    }
     const double dp1dM = o.cavitating ? 0.0 : chamber1PressureEosPerMass(x, p);
     o.massFlowPerMass = dmdotddp * (dp1dM - dp2dM);
-    const double preOrificeArea =
-        p.dischargeCoefficient * kPi / 4 * p.preOrificeDiameter * p.preOrificeDiameter;
-    o.valveLift = options_.valve == Relation::table
-                      ? std::max(0.0, (ca - preOrificeArea) /
-                                          (p.seatDischargeCoefficient * kPi * p.valveSeatDiameter))
-                      : valveLift(absDp, p);
     o.strutForce = strutForce(o.p1, p);
     o.dissipatedPower = o.deltaP * o.massFlow / p.oilDensity;
     return o;

@@ -30,6 +30,16 @@ struct HsuTables {
     std::optional<LookupTable> valveResistance;
     std::optional<LookupTable> stroke;
     std::optional<LookupTable> leverRatio;
+    /// Measured valve characteristic: mass flow (kg/s) against deltaP (Pa). When set it replaces
+    /// the valve law (Eqs. 17'-19) whatever options.valve says; valveLift is then reported as 0.
+    /// If its deltaP column starts at >= 0 the table is extended as an odd function.
+    std::optional<LookupTable> valveCharacteristic;
+    /// Measured characteristic from CSV text with columns deltaP [Pa] and either massFlow [kg/s]
+    /// or volumeFlow [m^3/s] (converted with oilDensity_kg_m3). Throws TableFormatError naming
+    /// `source`, the line, or the missing column; flow must not decrease with deltaP and must pass
+    /// through 0 at deltaP = 0 when the table starts at 0.
+    static LookupTable valveCharacteristicFromCsv(const CsvTable& csv, double oilDensity_kg_m3,
+                                                  std::string_view source);
     /// From the CSV tables of tables.hpp (columns named as there).
     static HsuTables fromCsv(const CsvTable* floatingPiston, const CsvTable* valveResistance,
                              const CsvTable* kinematics);
