@@ -1,0 +1,28 @@
+# fmu_common: the FMI 2.0 Co-Simulation layer shared by every FMU (see API.md).
+#   fmu_common     static library: variable table, instance, CVODE wrapper, resource URIs
+#   fmu_modeldesc  static library for the host generator: modelDescription.xml from the table
+#   hsu_add_fmu()  CMake function packaging one FMU (cmake/HsuAddFmu.cmake)
+
+add_library(fmu_common STATIC
+    src/variables.cpp
+    src/values.cpp
+    src/resource_uri.cpp
+    src/cvode_integrator.cpp
+    src/instance.cpp
+    src/state_blob.cpp)
+add_library(fmu::common ALIAS fmu_common)
+target_include_directories(fmu_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(fmu_common PUBLIC fmi2_api
+    SUNDIALS::cvode_static SUNDIALS::nvecserial_static
+    SUNDIALS::sunmatrixdense_static SUNDIALS::sunlinsoldense_static
+    SUNDIALS::sunmatrixband_static SUNDIALS::sunlinsolband_static)
+set_target_properties(fmu_common PROPERTIES
+    CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+
+add_library(fmu_modeldesc STATIC src/model_description.cpp)
+target_link_libraries(fmu_modeldesc PUBLIC fmu_common LibXml2::LibXml2)
+
+set(FMU_COMMON_DIR ${CMAKE_CURRENT_SOURCE_DIR} CACHE INTERNAL "fmu_src/common")
+set(HSU_MODEL_DESCRIPTION_DIR ${PROJECT_SOURCE_DIR}/modelDescription CACHE INTERNAL
+    "Model description templates")
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/HsuAddFmu.cmake)

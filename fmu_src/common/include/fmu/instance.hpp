@@ -1,0 +1,137 @@
+// The generic FMI 2.0 Co-Simulation instance: state machine, argument checks, logging, the CVODE
+// integration of the model, input extrapolation, FMU state save/restore. fmi2_functions.cpp maps
+// each extern "C" entry to one method here; the methods throw on failure (fmu::Error ->
+// fmi2Error, fmu::Discard -> fmi2Discard) and return the worst status of the call otherwise.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "fmi2/fmi2.h"
+#include "fmu/cvode_integrator.hpp"
+#include "fmu/model.hpp"
+
+namespace fmu {
+
+// The states of FMI 2.0, section 4.2.4, as bits of a permitted-call mask.
+enum StateBit : unsigned {
+    kStartAndEnd = 1u << 0,
+    kInstantiated = 1u << 1,
+    kInitializationMode = 1u << 2,
+    kStepComplete = 1u << 3,
+    kStepInProgress = 1u << 4,
+    kStepFailed = 1u << 5,
+    kStepCanceled = 1u << 6,
+    kTerminated = 1u << 7,
+    kError = 1u << 8,
+    kFatal = 1u << 9,
+};
+const char* stateName(unsigned state);
+
+// Sends messages to the importer's callback; safe without a callback. Errors and fatal errors
+// always reach the callback; other messages only when debug logging is on for their category.
+class Logger {
+  public:
+    Logger(std::string instanceName, const fmi2CallbackFunctions* functions, bool loggingOn);
+    void log(fmi2Status status, LogCategory category, const std::string& message) const;
+    // fmi2SetDebugLogging semantics; throws fmu::Error for an unknown or NULL category.
+    void setDebugLogging(bool loggingOn, std::size_t nCategories, const fmi2String categories[]);
+    const std::string& instanceName() const { return name_; }
+
+  private:
+    std::string name_;
+    fmi2CallbackLogger callback_ = nullptr;
+    fmi2ComponentEnvironment environment_ = nullptr;
+    bool enabled_[kLogCategoryCount] = {};
+};
+
+class Instance {
+  public:
+    // Throws fmu::Error (with the reason) when the instance cannot be created.
+    Instance(const ModelInfo& info, std::string guid, std::filesystem::path resourceDir,
+             Logger logger);
+    ~Instance();
+    Instance(const Instance&) = delete;
+    Instance& operator=(const Instance&) = delete;
+
+    static constexpr std::uint64_t kMagic = 0x48535546'4d55494eULL;  // "HSUFMUIN"
+    std::uint64_t magic = kMagic;  // checked by the entries against foreign pointers
+
+    unsigned state() const { return state_; }
+    void setState(unsigned s) { state_ = s; }
+    Logger& logger() { return logger_; }
+
+    fmi2Status setupExperiment(bool toleranceDefined, double tolerance, double startTime,
+                               bool stopTimeDefined, double stopTime);
+    fmi2Status enterInitializationMode();
+    fmi2Status exitInitializationMode();
+    fmi2Status terminate();
+    fmi2Status reset();
+
+    fmi2Status getReal(const fmi2ValueReference vr[], std::size_t nvr, fmi2Real value[]);
+    fmi2Status getInteger(const fmi2ValueReference vr[], std::size_t nvr, fmi2Integer value[]);
+    fmi2Status getBoolean(const fmi2ValueReference vr[], std::size_t nvr, fmi2Boolean value[]);
+    fmi2Status getString(const fmi2ValueReference vr[], std::size_t nvr, fmi2String value[]);
+    fmi2Status setReal(const fmi2ValueReference vr[], std::size_t nvr, const fmi2Real value[]);
+    fmi2Status setInteger(const fmi2ValueReference vr[], std::size_t nvr,
+                          const fmi2Integer value[]);
+    fmi2Status setBoolean(const fmi2ValueReference vr[], std::size_t nvr,
+                          const fmi2Boolean value[]);
+    fmi2Status setString(const fmi2ValueReference vr[], std::size_t nvr, const fmi2String value[]);
+
+    fmi2Status setRealInputDerivatives(const fmi2ValueReference vr[], std::size_t nvr,
+                                       const fmi2Integer order[], const fmi2Real value[]);
+    fmi2Status getRealOutputDerivatives(const fmi2ValueReference vr[], std::size_t nvr,
+                                        const fmi2Integer order[], fmi2Real value[]);
+    fmi2Status doStep(double currentCommunicationPoint, double communicationStepSize);
+
+    fmi2Status getStatus(fmi2StatusKind kind, fmi2Status* value);
+    fmi2Status getRealStatus(fmi2StatusKind kind, fmi2Real* value);
+    fmi2Status getIntegerStatus(fmi2StatusKind kind, fmi2Integer* value);
+    fmi2Status getBooleanStatus(fmi2StatusKind kind, fmi2Boolean* value);
+    fmi2Status getStringStatus(fmi2StatusKind kind, fmi2String* value);
+
+    // FMU state: a serialized blob (magic, format version, GUID, size, payload, checksum).
+    std::vector<std::byte> saveState();
+    void restoreState(const std::byte* data, std::size_t size);
+    // Throws fmu::Error when the blob is foreign, truncated, of another version or corrupted.
+    void checkBlob(const std::byte* data, std::size_t size) const;
+
+    double time() const { return time_; }
+
+  private:
+    const Variable& lookup(fmi2ValueReference vr, Type type, const char* function) const;
+    void checkSettable(const Variable& v, const char* function) const;
+    void ensureConfigured();
+    void ensureOutputs();
+    void computeOutputs();
+    void ensureIntegrator();
+    void rhs(double t, std::span<const double> x, std::span<double> dxdt);
+    void createModel();
+
+    const ModelInfo& info_;
+    std::string guid_;
+    ModelEnvironment environment_;
+    Logger logger_;
+    unsigned state_ = kInstantiated;
+    Values values_;
+    std::unique_ptr<Model> model_;
+    std::unique_ptr<CvodeIntegrator> integrator_;
+    std::vector<double> x_;
+
+    double time_ = 0.0;
+    double startTime_ = 0.0;
+    bool stopTimeDefined_ = false;
+    double stopTime_ = 0.0;
+    bool toleranceDefined_ = false;
+    double tolerance_ = 0.0;
+    double lastSuccessfulTime_ = 0.0;
+    bool needReinit_ = true;     // restart CVODE at the next step (discontinuity, restore, save)
+    bool needConfigure_ = true;  // call Model::configure... (initialState) before the next use
+    bool outputsValid_ = false;
+};
+
+}  // namespace fmu

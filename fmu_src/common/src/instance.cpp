@@ -1,0 +1,721 @@
+#include "fmu/instance.hpp"
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+#include "fmu/error.hpp"
+
+namespace fmu {
+
+const char* stateName(unsigned state) {
+    switch (state) {
+        case kStartAndEnd:
+            return "startAndEnd";
+        case kInstantiated:
+            return "instantiated";
+        case kInitializationMode:
+            return "initializationMode";
+        case kStepComplete:
+            return "stepComplete";
+        case kStepInProgress:
+            return "stepInProgress";
+        case kStepFailed:
+            return "stepFailed";
+        case kStepCanceled:
+            return "stepCanceled";
+        case kTerminated:
+            return "terminated";
+        case kError:
+            return "error";
+        case kFatal:
+            return "fatal";
+        default:
+            return "unknown";
+    }
+}
+
+// ---------------------------------------------------------------------------------- Logger --
+
+Logger::Logger(std::string instanceName, const fmi2CallbackFunctions* functions, bool loggingOn)
+    : name_(std::move(instanceName)) {
+    if (functions) {
+        callback_ = functions->logger;
+        environment_ = functions->componentEnvironment;
+    }
+    for (bool& e : enabled_)
+        e = loggingOn;
+}
+
+void Logger::log(fmi2Status status, LogCategory category, const std::string& message) const {
+    if (!callback_)
+        return;
+    const auto index = static_cast<std::size_t>(category);
+    if (status < fmi2Error && !enabled_[index])
+        return;
+    // The callback takes a printf format: escape '%'.
+    std::string escaped;
+    escaped.reserve(message.size());
+    for (const char ch : message) {
+        escaped += ch;
+        if (ch == '%')
+            escaped += '%';
+    }
+    callback_(environment_, name_.c_str(), status, kLogCategoryNames[index], escaped.c_str());
+}
+
+void Logger::setDebugLogging(bool loggingOn, std::size_t nCategories,
+                             const fmi2String categories[]) {
+    if (nCategories == 0) {
+        for (bool& e : enabled_)
+            e = loggingOn;
+        return;
+    }
+    if (!categories)
+        throw Error("fmi2SetDebugLogging: nCategories > 0 but categories is NULL");
+    bool wanted[kLogCategoryCount];
+    std::memcpy(wanted, enabled_, sizeof wanted);
+    for (std::size_t i = 0; i < nCategories; ++i) {
+        if (!categories[i]) {
+            throw Error("fmi2SetDebugLogging: categories[" + std::to_string(i) + "] is NULL");
+        }
+        std::size_t k = 0;
+        while (k < kLogCategoryCount && std::strcmp(categories[i], kLogCategoryNames[k]) != 0)
+            ++k;
+        if (k == kLogCategoryCount) {
+            std::string known;
+            for (const char* n : kLogCategoryNames)
+                known += std::string(known.empty() ? "" : ", ") + n;
+            throw Error(std::string("fmi2SetDebugLogging: unknown log category '") + categories[i] +
+                        "' (known: " + known + ")");
+        }
+        wanted[k] = loggingOn;
+    }
+    std::memcpy(enabled_, wanted, sizeof wanted);
+}
+
+// -------------------------------------------------------------------------------- Instance --
+
+namespace {
+
+std::string describe(const Variable& v) {
+    return "'" + v.name + "' (vr " + std::to_string(v.vr) + ", " + toString(v.causality) + ")";
+}
+
+void requireArrays(const char* function, std::size_t nvr, const void* vr, const void* value,
+                   const char* valueName = "value") {
+    if (nvr == 0)
+        return;
+    if (!vr)
+        throw Error(std::string(function) + ": nvr = " + std::to_string(nvr) + " but vr is NULL");
+    if (!value) {
+        throw Error(std::string(function) + ": nvr = " + std::to_string(nvr) + " but " + valueName +
+                    " is NULL");
+    }
+}
+
+bool sameWithinRounding(double a, double b) {
+    return a == b || std::fabs(a - b) <= 1e-14 * std::max(std::fabs(a), std::fabs(b));
+}
+
+}  // namespace
+
+Instance::Instance(const ModelInfo& info, std::string guid, std::filesystem::path resourceDir,
+                   Logger logger)
+    : info_(info), guid_(std::move(guid)), logger_(std::move(logger)), values_(info) {
+    environment_.resourceDir = std::move(resourceDir);
+    environment_.log = [this](LogCategory c, const std::string& message) {
+        const fmi2Status status = c == LogCategory::Error     ? fmi2Error
+                                  : c == LogCategory::Fatal   ? fmi2Fatal
+                                  : c == LogCategory::Warning ? fmi2Warning
+                                  : c == LogCategory::Discard ? fmi2Discard
+                                                              : fmi2OK;
+        logger_.log(status, c, message);
+    };
+    createModel();
+}
+
+Instance::~Instance() = default;
+
+void Instance::createModel() {
+    integrator_.reset();
+    model_ = fmu::createModel(environment_);
+    if (!model_)
+        throw Error("createModel returned no model");
+    x_.assign(model_->stateCount(), 0.0);
+}
+
+const Variable& Instance::lookup(fmi2ValueReference vr, Type type, const char* function) const {
+    const Variable* v = values_.find(vr);
+    if (!v) {
+        throw Error(std::string(function) + ": unknown value reference " + std::to_string(vr));
+    }
+    if (v->type != type) {
+        throw Error(std::string(function) + ": value reference " + std::to_string(vr) + " is " +
+                    describe(*v) + ", a " + toString(v->type) + ", not a " + toString(type));
+    }
+    return *v;
+}
+
+void Instance::checkSettable(const Variable& v, const char* function) const {
+    const Initial init = effectiveInitial(v);
+    const bool input = v.causality == Causality::Input;
+    bool ok = false;
+    std::string rule;
+    switch (state_) {
+        case kInstantiated:
+            ok = v.variability != Variability::Constant &&
+                 (input || init == Initial::Exact || init == Initial::Approx);
+            rule =
+                "in state instantiated only non-constant variables with initial exact or "
+                "approx, and inputs, can be set";
+            break;
+        case kInitializationMode:
+            ok = v.variability != Variability::Constant && (input || init == Initial::Exact);
+            rule =
+                "in initialization mode only non-constant variables with initial exact, and "
+                "inputs, can be set";
+            break;
+        case kStepComplete:
+            ok = input ||
+                 (v.causality == Causality::Parameter && v.variability == Variability::Tunable);
+            rule = "during the simulation only inputs and tunable parameters can be set";
+            break;
+        default:
+            rule = std::string("nothing can be set in state ") + stateName(state_);
+    }
+    if (!ok)
+        throw Error(std::string(function) + ": cannot set " + describe(v) + ": " + rule);
+}
+
+// ---- configuration and outputs ----
+
+void Instance::ensureConfigured() {
+    if (!needConfigure_)
+        return;
+    values_.setEvaluationTime(time_);
+    model_->configure(values_);
+    needConfigure_ = false;
+}
+
+void Instance::computeOutputs() {
+    values_.setEvaluationTime(time_);
+    model_->outputs(values_, time_, x_);
+    outputsValid_ = true;
+}
+
+void Instance::ensureOutputs() {
+    if (outputsValid_)
+        return;
+    if (state_ == kInitializationMode) {
+        // outputs asked before the end of initialization: evaluate from the current parameters
+        needConfigure_ = true;
+        ensureConfigured();
+        values_.setEvaluationTime(time_);
+        model_->initialState(values_, time_, x_);
+        computeOutputs();
+    } else if (state_ == kStepComplete) {
+        ensureConfigured();
+        computeOutputs();
+    }
+    // other states: the stored values (no evaluation in stepFailed, terminated or error)
+}
+
+// ---- lifecycle ----
+
+fmi2Status Instance::setupExperiment(bool toleranceDefined, double tolerance, double startTime,
+                                     bool stopTimeDefined, double stopTime) {
+    if (!std::isfinite(startTime)) {
+        throw Error("fmi2SetupExperiment: startTime " + formatReal(startTime) + " is not finite");
+    }
+    if (toleranceDefined && !(tolerance > 0.0 && tolerance < 1.0)) {
+        throw Error("fmi2SetupExperiment: tolerance " + formatReal(tolerance) +
+                    " must be in (0, 1)");
+    }
+    if (stopTimeDefined && !(stopTime >= startTime)) {
+        throw Error("fmi2SetupExperiment: stopTime " + formatReal(stopTime) +
+                    " is before startTime " + formatReal(startTime));
+    }
+    toleranceDefined_ = toleranceDefined;
+    tolerance_ = toleranceDefined ? tolerance : 0.0;
+    environment_.tolerance = tolerance_;
+    startTime_ = startTime;
+    time_ = startTime;
+    lastSuccessfulTime_ = startTime;
+    stopTimeDefined_ = stopTimeDefined;
+    stopTime_ = stopTime;
+    return fmi2OK;
+}
+
+fmi2Status Instance::enterInitializationMode() {
+    state_ = kInitializationMode;
+    outputsValid_ = false;
+    needConfigure_ = true;
+    return fmi2OK;
+}
+
+fmi2Status Instance::exitInitializationMode() {
+    // inputs set before now are values at the start time
+    for (std::size_t i = 0; i < info_.variables.size(); ++i) {
+        if (info_.variables[i].causality == Causality::Input)
+            values_.slot(i).realTime = time_;
+    }
+    needConfigure_ = true;
+    ensureConfigured();
+    values_.setEvaluationTime(time_);
+    model_->initialState(values_, time_, x_);
+    for (std::size_t i = 0; i < x_.size(); ++i) {
+        if (!std::isfinite(x_[i])) {
+            throw Error("fmi2ExitInitializationMode: initial state " + std::to_string(i) +
+                        " is not finite");
+        }
+    }
+    integrator_.reset();
+    needReinit_ = true;
+    lastSuccessfulTime_ = time_;
+    state_ = kStepComplete;
+    computeOutputs();
+    logger_.log(fmi2OK, LogCategory::Events,
+                "initialized at t = " + formatReal(time_) + " with " + std::to_string(x_.size()) +
+                    " continuous states");
+    return fmi2OK;
+}
+
+fmi2Status Instance::terminate() {
+    state_ = kTerminated;
+    return fmi2OK;
+}
+
+fmi2Status Instance::reset() {
+    values_.resetToStart();
+    createModel();
+    time_ = startTime_ = lastSuccessfulTime_ = 0.0;
+    stopTimeDefined_ = toleranceDefined_ = false;
+    stopTime_ = tolerance_ = 0.0;
+    environment_.tolerance = 0.0;
+    needReinit_ = needConfigure_ = true;
+    outputsValid_ = false;
+    state_ = kInstantiated;
+    return fmi2OK;
+}
+
+// ---- get ----
+
+fmi2Status Instance::getReal(const fmi2ValueReference vr[], std::size_t nvr, fmi2Real value[]) {
+    requireArrays("fmi2GetReal", nvr, vr, value);
+    if (nvr == 0)
+        return fmi2OK;
+    for (std::size_t k = 0; k < nvr; ++k)
+        lookup(vr[k], Type::Real, "fmi2GetReal");
+    ensureOutputs();
+    for (std::size_t k = 0; k < nvr; ++k) {
+        const Variable* v = values_.find(vr[k]);
+        const std::size_t i = values_.indexOf(*v);
+        value[k] = v->causality == Causality::Input ? values_.extrapolated(i, time_)
+                                                    : values_.slot(i).real;
+    }
+    return fmi2OK;
+}
+
+fmi2Status Instance::getInteger(const fmi2ValueReference vr[], std::size_t nvr,
+                                fmi2Integer value[]) {
+    requireArrays("fmi2GetInteger", nvr, vr, value);
+    if (nvr == 0)
+        return fmi2OK;
+    for (std::size_t k = 0; k < nvr; ++k)
+        lookup(vr[k], Type::Integer, "fmi2GetInteger");
+    ensureOutputs();
+    for (std::size_t k = 0; k < nvr; ++k) {
+        value[k] = values_.slot(values_.indexOf(*values_.find(vr[k]))).integer;
+    }
+    return fmi2OK;
+}
+
+fmi2Status Instance::getBoolean(const fmi2ValueReference vr[], std::size_t nvr,
+                                fmi2Boolean value[]) {
+    requireArrays("fmi2GetBoolean", nvr, vr, value);
+    if (nvr == 0)
+        return fmi2OK;
+    for (std::size_t k = 0; k < nvr; ++k)
+        lookup(vr[k], Type::Boolean, "fmi2GetBoolean");
+    ensureOutputs();
+    for (std::size_t k = 0; k < nvr; ++k) {
+        value[k] =
+            values_.slot(values_.indexOf(*values_.find(vr[k]))).boolean ? fmi2True : fmi2False;
+    }
+    return fmi2OK;
+}
+
+fmi2Status Instance::getString(const fmi2ValueReference vr[], std::size_t nvr, fmi2String value[]) {
+    requireArrays("fmi2GetString", nvr, vr, value);
+    if (nvr == 0)
+        return fmi2OK;
+    for (std::size_t k = 0; k < nvr; ++k)
+        lookup(vr[k], Type::String, "fmi2GetString");
+    ensureOutputs();
+    for (std::size_t k = 0; k < nvr; ++k) {
+        value[k] = values_.slot(values_.indexOf(*values_.find(vr[k]))).string.c_str();
+    }
+    return fmi2OK;
+}
+
+// ---- set: check everything first, then apply (a refused call changes nothing) ----
+
+fmi2Status Instance::setReal(const fmi2ValueReference vr[], std::size_t nvr,
+                             const fmi2Real value[]) {
+    requireArrays("fmi2SetReal", nvr, vr, value);
+    fmi2Status status = fmi2OK;
+    for (std::size_t k = 0; k < nvr; ++k) {
+        const Variable& v = lookup(vr[k], Type::Real, "fmi2SetReal");
+        checkSettable(v, "fmi2SetReal");
+        const double x = value[k];
+        if (!std::isfinite(x) && !v.allowNonFinite) {
+            throw Error("fmi2SetReal: " + describe(v) + " does not accept the non-finite value " +
+                        formatReal(x));
+        }
+        const bool below = v.min && x < *v.min, above = v.max && x > *v.max;
+        if (below || above) {
+            const std::string msg = "fmi2SetReal: " + describe(v) + " = " + formatReal(x) +
+                                    (below ? " is below its min " + formatReal(*v.min)
+                                           : " is above its max " + formatReal(*v.max));
+            if (v.causality != Causality::Input)
+                throw Error(msg);
+            logger_.log(fmi2Warning, LogCategory::Warning, msg + " (accepted)");
+            status = fmi2Warning;
+        }
+    }
+    for (std::size_t k = 0; k < nvr; ++k) {
+        const Variable& v = *values_.find(vr[k]);
+        const std::size_t i = values_.indexOf(v);
+        Values::Slot& s = values_.slot(i);
+        if (state_ == kStepComplete) {
+            if (v.causality == Causality::Input) {
+                if (!sameWithinRounding(value[k], values_.extrapolated(i, time_)))
+                    needReinit_ = true;
+            } else if (value[k] != s.real) {
+                needReinit_ = needConfigure_ = true;  // tunable parameter
+            }
+        } else if (v.causality != Causality::Input) {
+            needConfigure_ = true;
+        }
+        s.real = value[k];
+        s.realTime = time_;
+    }
+    if (nvr > 0)
+        outputsValid_ = false;
+    return status;
+}
+
+namespace {
+template <class Store>
+void markChange(bool changed, const Variable& v, unsigned state, bool& needReinit,
+                bool& needConfigure, Store&& store) {
+    if (changed) {
+        if (state == kStepComplete)
+            needReinit = true;
+        if (v.causality != Causality::Input)
+            needConfigure = true;
+    }
+    store();
+}
+}  // namespace
+
+fmi2Status Instance::setInteger(const fmi2ValueReference vr[], std::size_t nvr,
+                                const fmi2Integer value[]) {
+    requireArrays("fmi2SetInteger", nvr, vr, value);
+    for (std::size_t k = 0; k < nvr; ++k) {
+        const Variable& v = lookup(vr[k], Type::Integer, "fmi2SetInteger");
+        checkSettable(v, "fmi2SetInteger");
+        if ((v.min && value[k] < *v.min) || (v.max && value[k] > *v.max)) {
+            throw Error("fmi2SetInteger: " + describe(v) + " = " + std::to_string(value[k]) +
+                        " is outside [" + (v.min ? formatReal(*v.min) : "-inf") + ", " +
+                        (v.max ? formatReal(*v.max) : "inf") + "]");
+        }
+    }
+    for (std::size_t k = 0; k < nvr; ++k) {
+        const Variable& v = *values_.find(vr[k]);
+        Values::Slot& s = values_.slot(values_.indexOf(v));
+        markChange(s.integer != value[k], v, state_, needReinit_, needConfigure_,
+                   [&] { s.integer = value[k]; });
+    }
+    if (nvr > 0)
+        outputsValid_ = false;
+    return fmi2OK;
+}
+
+fmi2Status Instance::setBoolean(const fmi2ValueReference vr[], std::size_t nvr,
+                                const fmi2Boolean value[]) {
+    requireArrays("fmi2SetBoolean", nvr, vr, value);
+    for (std::size_t k = 0; k < nvr; ++k) {
+        checkSettable(lookup(vr[k], Type::Boolean, "fmi2SetBoolean"), "fmi2SetBoolean");
+    }
+    for (std::size_t k = 0; k < nvr; ++k) {
+        const Variable& v = *values_.find(vr[k]);
+        Values::Slot& s = values_.slot(values_.indexOf(v));
+        const bool b = value[k] != fmi2False;
+        markChange(s.boolean != b, v, state_, needReinit_, needConfigure_, [&] { s.boolean = b; });
+    }
+    if (nvr > 0)
+        outputsValid_ = false;
+    return fmi2OK;
+}
+
+fmi2Status Instance::setString(const fmi2ValueReference vr[], std::size_t nvr,
+                               const fmi2String value[]) {
+    requireArrays("fmi2SetString", nvr, vr, value);
+    for (std::size_t k = 0; k < nvr; ++k) {
+        const Variable& v = lookup(vr[k], Type::String, "fmi2SetString");
+        checkSettable(v, "fmi2SetString");
+        if (!value[k])
+            throw Error("fmi2SetString: value[" + std::to_string(k) + "] for " + describe(v) +
+                        " is NULL");
+    }
+    for (std::size_t k = 0; k < nvr; ++k) {
+        const Variable& v = *values_.find(vr[k]);
+        Values::Slot& s = values_.slot(values_.indexOf(v));
+        markChange(s.string != value[k], v, state_, needReinit_, needConfigure_,
+                   [&] { s.string = value[k]; });
+    }
+    if (nvr > 0)
+        outputsValid_ = false;
+    return fmi2OK;
+}
+
+// ---- input and output derivatives ----
+
+fmi2Status Instance::setRealInputDerivatives(const fmi2ValueReference vr[], std::size_t nvr,
+                                             const fmi2Integer order[], const fmi2Real value[]) {
+    const char* fn = "fmi2SetRealInputDerivatives";
+    requireArrays(fn, nvr, vr, value);
+    requireArrays(fn, nvr, vr, order, "order");
+    for (std::size_t k = 0; k < nvr; ++k) {
+        const Variable& v = lookup(vr[k], Type::Real, fn);
+        if (v.causality != Causality::Input || v.variability != Variability::Continuous) {
+            throw Error(std::string(fn) + ": " + describe(v) + " is not a continuous Real input");
+        }
+        if (order[k] != 1) {
+            throw Error(std::string(fn) + ": order " + std::to_string(order[k]) + " for " +
+                        describe(v) +
+                        " refused (only order 1: canInterpolateInputs with linear extrapolation)");
+        }
+        if (!std::isfinite(value[k])) {
+            throw Error(std::string(fn) + ": non-finite derivative " + formatReal(value[k]) +
+                        " for " + describe(v));
+        }
+    }
+    for (std::size_t k = 0; k < nvr; ++k) {
+        const std::size_t i = values_.indexOf(*values_.find(vr[k]));
+        Values::Slot& s = values_.slot(i);
+        if (state_ == kStepComplete && s.realDerivative != value[k])
+            needReinit_ = true;
+        s.real = values_.extrapolated(i, time_);  // rebase the extrapolation at the current time
+        s.realTime = time_;
+        s.realDerivative = value[k];
+    }
+    if (nvr > 0)
+        outputsValid_ = false;
+    return fmi2OK;
+}
+
+fmi2Status Instance::getRealOutputDerivatives(const fmi2ValueReference vr[], std::size_t nvr,
+                                              const fmi2Integer order[], fmi2Real value[]) {
+    const char* fn = "fmi2GetRealOutputDerivatives";
+    requireArrays(fn, nvr, vr, value);
+    requireArrays(fn, nvr, vr, order, "order");
+    bool anyDifference = false;
+    for (std::size_t k = 0; k < nvr; ++k) {
+        const Variable& v = lookup(vr[k], Type::Real, fn);
+        if (v.causality != Causality::Output) {
+            throw Error(std::string(fn) + ": " + describe(v) + " is not an output");
+        }
+        if (order[k] != 1) {
+            throw Error(std::string(fn) + ": order " + std::to_string(order[k]) + " for " +
+                        describe(v) + " refused (maxOutputDerivativeOrder = 1)");
+        }
+        if (!v.providesOutputDerivative && v.variability == Variability::Continuous) {
+            anyDifference = true;
+        }
+    }
+    if (nvr == 0)
+        return fmi2OK;
+    ensureOutputs();
+    ensureConfigured();
+    std::vector<double> difference(nvr, 0.0);
+    if (anyDifference) {
+        // central difference along the current RHS and the input extrapolation
+        const double h =
+            std::cbrt(std::numeric_limits<double>::epsilon()) * std::max(1.0, std::fabs(time_));
+        std::vector<double> f(x_.size()), xs(x_.size());
+        if (!x_.empty()) {
+            values_.setEvaluationTime(time_);
+            model_->derivatives(values_, time_, x_, f);
+        }
+        const std::vector<Values::Slot> saved = values_.slots();
+        std::vector<double> plus(nvr), minus(nvr);
+        for (const double sign : {1.0, -1.0}) {
+            const double t = time_ + sign * h;
+            for (std::size_t i = 0; i < x_.size(); ++i)
+                xs[i] = x_[i] + sign * h * f[i];
+            values_.setEvaluationTime(t);
+            model_->outputs(values_, t, xs);
+            for (std::size_t k = 0; k < nvr; ++k) {
+                (sign > 0 ? plus : minus)[k] =
+                    values_.slot(values_.indexOf(*values_.find(vr[k]))).real;
+            }
+            values_.slots() = saved;
+        }
+        values_.setEvaluationTime(time_);
+        for (std::size_t k = 0; k < nvr; ++k)
+            difference[k] = (plus[k] - minus[k]) / (2.0 * h);
+    }
+    for (std::size_t k = 0; k < nvr; ++k) {
+        const Variable& v = *values_.find(vr[k]);
+        if (v.providesOutputDerivative) {
+            values_.setEvaluationTime(time_);
+            value[k] = model_->outputDerivative(values_, time_, x_, v.vr);
+        } else if (v.variability != Variability::Continuous) {
+            value[k] = 0.0;
+        } else {
+            value[k] = difference[k];
+        }
+    }
+    return fmi2OK;
+}
+
+// ---- stepping ----
+
+void Instance::rhs(double t, std::span<const double> x, std::span<double> dxdt) {
+    values_.setEvaluationTime(t);
+    model_->derivatives(values_, t, x, dxdt);
+}
+
+void Instance::ensureIntegrator() {
+    if (integrator_ || x_.empty())
+        return;
+    IntegratorOptions options = model_->integratorOptions(values_);
+    if (toleranceDefined_)
+        options.relativeTolerance = tolerance_;
+    integrator_ = std::make_unique<CvodeIntegrator>(
+        x_.size(), options,
+        [this](double t, std::span<const double> x, std::span<double> dxdt) { rhs(t, x, dxdt); },
+        model_->hasJacobian()
+            ? CvodeIntegrator::Jacobian([this](double t, std::span<const double> x,
+                                               std::span<const double> fx, JacobianRef& jac) {
+                  values_.setEvaluationTime(t);
+                  model_->jacobian(values_, t, x, fx, jac);
+              })
+            : CvodeIntegrator::Jacobian(),
+        [this](bool warning, const std::string& message) {
+            logger_.log(warning ? fmi2Warning : fmi2Error,
+                        warning ? LogCategory::Warning : LogCategory::Error, message);
+        });
+    needReinit_ = true;
+}
+
+fmi2Status Instance::doStep(double tc, double h) {
+    if (!std::isfinite(tc) || !std::isfinite(h) || !(h > 0.0)) {
+        throw Error("fmi2DoStep: currentCommunicationPoint " + formatReal(tc) +
+                    " and communicationStepSize " + formatReal(h) +
+                    " must be finite with a step size > 0");
+    }
+    if (std::fabs(tc - time_) > 1e-9 * std::max(1.0, std::fabs(time_))) {
+        throw Error("fmi2DoStep: currentCommunicationPoint " + formatReal(tc) +
+                    " is not the FMU's time " + formatReal(time_));
+    }
+    const double tout = tc + h;
+    if (stopTimeDefined_ && tout > stopTime_ + 1e-9 * std::max(1.0, std::fabs(stopTime_))) {
+        throw Error("fmi2DoStep: the step to " + formatReal(tout) + " goes beyond the stop time " +
+                    formatReal(stopTime_) + " set in fmi2SetupExperiment");
+    }
+    ensureConfigured();
+    if (!x_.empty()) {
+        ensureIntegrator();
+        if (needReinit_ || !integrator_->initialised())
+            integrator_->reinit(time_, x_);
+        needReinit_ = false;
+        const std::vector<double> before = x_;
+        try {
+            integrator_->advanceTo(tout, x_);
+        } catch (const IntegrationError& e) {
+            x_ = before;
+            needReinit_ = true;
+            if (!e.recoverable())
+                throw Error(std::string("fmi2DoStep: ") + e.what());
+            state_ = kStepFailed;
+            logger_.log(fmi2Discard, LogCategory::Discard,
+                        std::string("fmi2DoStep: step discarded: ") + e.what() +
+                            "; the last successful time is " + formatReal(lastSuccessfulTime_));
+            return fmi2Discard;
+        }
+    }
+    time_ = tout;
+    lastSuccessfulTime_ = tout;
+    const std::vector<double> atEnd = x_;
+    values_.setEvaluationTime(time_);
+    model_->stepCompleted(values_, time_, x_);
+    if (x_ != atEnd)
+        needReinit_ = true;
+    computeOutputs();
+    return fmi2OK;
+}
+
+// ---- status (a synchronous FMU: fmi2DoStep never returns fmi2Pending) ----
+
+fmi2Status Instance::getStatus(fmi2StatusKind kind, fmi2Status* value) {
+    if (!value)
+        throw Error("fmi2GetStatus: value is NULL");
+    if (kind == fmi2DoStepStatus) {
+        logger_.log(fmi2Discard, LogCategory::Discard,
+                    "fmi2GetStatus(fmi2DoStepStatus): this FMU steps synchronously, no "
+                    "asynchronous step to report");
+        *value = state_ == kStepFailed ? fmi2Discard : fmi2OK;
+        return fmi2Discard;
+    }
+    throw Discard("fmi2GetStatus: status kind " + std::to_string(static_cast<int>(kind)) +
+                  " is not an fmi2Status (use fmi2DoStepStatus)");
+}
+
+fmi2Status Instance::getRealStatus(fmi2StatusKind kind, fmi2Real* value) {
+    if (!value)
+        throw Error("fmi2GetRealStatus: value is NULL");
+    if (kind != fmi2LastSuccessfulTime) {
+        throw Discard("fmi2GetRealStatus: status kind " + std::to_string(static_cast<int>(kind)) +
+                      " is not a Real status (use fmi2LastSuccessfulTime)");
+    }
+    *value = lastSuccessfulTime_;
+    return fmi2OK;
+}
+
+fmi2Status Instance::getIntegerStatus(fmi2StatusKind kind, fmi2Integer* value) {
+    if (!value)
+        throw Error("fmi2GetIntegerStatus: value is NULL");
+    throw Discard("fmi2GetIntegerStatus: FMI 2.0 defines no Integer status (kind " +
+                  std::to_string(static_cast<int>(kind)) + ")");
+}
+
+fmi2Status Instance::getBooleanStatus(fmi2StatusKind kind, fmi2Boolean* value) {
+    if (!value)
+        throw Error("fmi2GetBooleanStatus: value is NULL");
+    if (kind != fmi2Terminated) {
+        throw Discard("fmi2GetBooleanStatus: status kind " +
+                      std::to_string(static_cast<int>(kind)) +
+                      " is not a Boolean status (use fmi2Terminated)");
+    }
+    *value = fmi2False;  // the models never ask to end the simulation
+    return fmi2OK;
+}
+
+fmi2Status Instance::getStringStatus(fmi2StatusKind kind, fmi2String* value) {
+    if (!value)
+        throw Error("fmi2GetStringStatus: value is NULL");
+    if (kind != fmi2PendingStatus) {
+        throw Discard("fmi2GetStringStatus: status kind " + std::to_string(static_cast<int>(kind)) +
+                      " is not a String status (use fmi2PendingStatus)");
+    }
+    *value = "";
+    logger_.log(fmi2Discard, LogCategory::Discard,
+                "fmi2GetStringStatus(fmi2PendingStatus): no asynchronous step is pending");
+    return fmi2Discard;
+}
+
+}  // namespace fmu
