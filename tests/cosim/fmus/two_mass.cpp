@@ -52,6 +52,7 @@ struct Model {
     double inputSlope[kCount] = {};
     double time = 0.0;
     double x = 0.0, v = 0.0;
+    bool initializing = false;
 
     void log(fmi2Status status, const char* category, const char* message) const {
         if (callbacks.logger != nullptr) {
@@ -65,6 +66,10 @@ struct Model {
     }
 #endif
     void updateOutputs() {
+        if (initializing) {  // the state follows its start parameters until initialisation ends
+            x = value[kX0];
+            v = value[kV0];
+        }
         value[kX] = x;
         value[kV] = v;
 #if defined(TEST_FMU_COUPLER)
@@ -149,7 +154,8 @@ fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean, fmi2Real, fmi2Real 
     return fmi2OK;
 }
 
-fmi2Status fmi2EnterInitializationMode(fmi2Component) {
+fmi2Status fmi2EnterInitializationMode(fmi2Component c) {
+    model(c)->initializing = true;
     return fmi2OK;
 }
 
@@ -159,9 +165,8 @@ fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
         m->log(fmi2Error, "error", "parameter mass must be positive");
         return fmi2Error;
     }
-    m->x = m->value[kX0];
-    m->v = m->value[kV0];
     m->updateOutputs();
+    m->initializing = false;
     return fmi2OK;
 }
 

@@ -343,6 +343,9 @@ void System::exitInitialization(const AlgorithmOptions& options) {
     for (auto& c : components_) {
         c.instance->exitInitializationMode();
     }
+    // Outputs with direct feedthrough may still reflect inputs set during initialisation:
+    // settle the loop once more before the first step.
+    propagate(2);
     exchangeAll();
 }
 

@@ -1,0 +1,283 @@
+// The master algorithm on the two-mass oscillator split across two FMUs, against the analytic
+// solution: the error falls at the expected order as the step halves.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "cosim/error.hpp"
+#include "cosim/ssd.hpp"
+#include "cosim/system.hpp"
+#include "test_support.hpp"
+
+namespace cosim::test {
+namespace {
+
+// Free two-mass oscillator: m1 at x1, m2 at x2, spring k and damper c between them (zero rest
+// length). The relative coordinate r = x1 - x2 is a damped oscillator of reduced mass mu; the
+// centre of mass moves uniformly.
+struct TwoMass {
+    double m1 = 1.0, m2 = 2.0, k = 100.0, c = 2.0;
+    double x10 = 0.1, v10 = 0.0, x20 = 0.0, v20 = 0.3;
+
+    double x1(double t) const {
+        const double M = m1 + m2, mu = m1 * m2 / M;
+        const double w0 = std::sqrt(k / mu), zeta = c / (2.0 * std::sqrt(k * mu));
+        const double wd = w0 * std::sqrt(1.0 - zeta * zeta);
+        const double r0 = x10 - x20, vr0 = v10 - v20;
+        const double r = std::exp(-zeta * w0 * t) *
+                         (r0 * std::cos(wd * t) + (vr0 + zeta * w0 * r0) / wd * std::sin(wd * t));
+        const double X = (m1 * x10 + m2 * x20) / M + (m1 * v10 + m2 * v20) / M * t;
+        return X + m2 / M * r;
+    }
+};
+
+std::string ssdText(const TwoMass& p, const std::string& massSource = "mass.fmu",
+                    const std::string& extraConnector = "") {
+    return R"(<?xml version="1.0" encoding="UTF-8"?>
+<ssd:SystemStructureDescription version="1.0" name="two-mass"
+    xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"
+    xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon"
+    xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues">
+  <ssd:System name="oscillator">
+    <ssd:Elements>
+      <ssd:Component name="body" source=")" +
+           massSource + R"(">
+        <ssd:Connectors>
+          <ssd:Connector name="force" kind="input"><ssc:Real unit="N"/></ssd:Connector>
+          <ssd:Connector name="x" kind="output"><ssc:Real unit="m"/></ssd:Connector>
+          <ssd:Connector name="v" kind="output"><ssc:Real unit="m/s"/></ssd:Connector>)" +
+           extraConnector + R"(
+        </ssd:Connectors>
+        <ssd:ParameterBindings><ssd:ParameterBinding><ssd:ParameterValues>
+          <ssv:ParameterSet version="1.0" name="body"><ssv:Parameters>
+            <ssv:Parameter name="mass"><ssv:Real value=")" +
+           std::to_string(p.m1) + R"("/></ssv:Parameter>
+            <ssv:Parameter name="x0"><ssv:Real value=")" +
+           std::to_string(p.x10) + R"("/></ssv:Parameter>
+            <ssv:Parameter name="v0"><ssv:Real value=")" +
+           std::to_string(p.v10) + R"("/></ssv:Parameter>
+          </ssv:Parameters></ssv:ParameterSet>
+        </ssd:ParameterValues></ssd:ParameterBinding></ssd:ParameterBindings>
+      </ssd:Component>
+      <ssd:Component name="coupler" source="coupler.fmu">
+        <ssd:ParameterBindings><ssd:ParameterBinding><ssd:ParameterValues>
+          <ssv:ParameterSet version="1.0" name="coupler"><ssv:Parameters>
+            <ssv:Parameter name="mass"><ssv:Real value=")" +
+           std::to_string(p.m2) + R"("/></ssv:Parameter>
+            <ssv:Parameter name="stiffness"><ssv:Real value=")" +
+           std::to_string(p.k) + R"("/></ssv:Parameter>
+            <ssv:Parameter name="damping"><ssv:Real value=")" +
+           std::to_string(p.c) + R"("/></ssv:Parameter>
+            <ssv:Parameter name="x0"><ssv:Real value=")" +
+           std::to_string(p.x20) + R"("/></ssv:Parameter>
+            <ssv:Parameter name="v0"><ssv:Real value=")" +
+           std::to_string(p.v20) + R"("/></ssv:Parameter>
+          </ssv:Parameters></ssv:ParameterSet>
+        </ssd:ParameterValues></ssd:ParameterBinding></ssd:ParameterBindings>
+      </ssd:Component>
+    </ssd:Elements>
+    <ssd:Connections>
+      <ssd:Connection startElement="body" startConnector="x" endElement="coupler" endConnector="x1"/>
+      <ssd:Connection startElement="body" startConnector="v" endElement="coupler" endConnector="v1"/>
+      <ssd:Connection startElement="coupler" startConnector="force1" endElement="body" endConnector="force"/>
+    </ssd:Connections>
+  </ssd:System>
+  <ssd:DefaultExperiment startTime="0" stopTime="1"/>
+</ssd:SystemStructureDescription>
+)";
+}
+
+class CosimAlgorithm : public ::testing::Test {
+  protected:
+    void SetUp() override {
+        box_ = std::make_unique<Sandbox>("algorithm");
+        makeFmu(box_->in("mass.fmu"), Kind::mass);
+        makeFmu(box_->in("coupler.fmu"), Kind::coupler);
+        writeText(box_->in("two-mass.ssd"), ssdText(p_));
+    }
+
+    // Max |x1 - analytic| over [0, 1] s at the communication points.
+    double maxError(const AlgorithmOptions& o) {
+        const auto ssd = readSsd(box_->in("two-mass.ssd"));
+        System s(ssd, cache_, sink_);
+        s.enterInitialization(0.0, 1.0, {});
+        s.propagate(2);
+        s.exitInitialization(o);
+        const auto x = s.instance("body").description().at("x").valueReference;
+        double worst = 0.0;
+        s.run(toTicks(1.0, "stop"), o, [&](Ticks t) {
+            worst = std::max(worst, std::fabs(s.instance("body").getReal(x) - p_.x1(toSeconds(t))));
+        });
+        return worst;
+    }
+
+    // log2 of the error ratio for h = 4 ms -> 2 ms -> 1 ms (the observed order, twice).
+    std::pair<double, double> orders(AlgorithmOptions o) {
+        o.step_s = 4e-3;
+        const double e4 = maxError(o);
+        o.step_s = 2e-3;
+        const double e2 = maxError(o);
+        o.step_s = 1e-3;
+        const double e1 = maxError(o);
+        return {std::log2(e4 / e2), std::log2(e2 / e1)};
+    }
+
+    TwoMass p_;
+    std::unique_ptr<Sandbox> box_;
+    FmuCache cache_;
+    std::shared_ptr<LogSink> sink_ = std::make_shared<LogSink>(nullptr);
+};
+
+TEST_F(CosimAlgorithm, JacobiWithoutExtrapolationIsFirstOrder) {
+    AlgorithmOptions o;
+    o.extrapolateInputs = false;
+    const auto [a, b] = orders(o);
+    EXPECT_NEAR(a, 1.0, 0.15);
+    EXPECT_NEAR(b, 1.0, 0.15);
+}
+
+TEST_F(CosimAlgorithm, JacobiWithExtrapolationIsSecondOrder) {
+    AlgorithmOptions o;
+    o.extrapolateInputs = true;
+    const auto [a, b] = orders(o);
+    EXPECT_NEAR(a, 2.0, 0.25);
+    EXPECT_NEAR(b, 2.0, 0.25);
+}
+
+TEST_F(CosimAlgorithm, GaussSeidelWithoutExtrapolationIsFirstOrder) {
+    AlgorithmOptions o;
+    o.coupling = Coupling::gaussSeidel;
+    o.extrapolateInputs = false;
+    for (const auto& order : {std::vector<std::string>{"body", "coupler"},
+                              std::vector<std::string>{"coupler", "body"}}) {
+        o.order = order;
+        const auto [a, b] = orders(o);
+        EXPECT_NEAR(a, 1.0, 0.15) << order[0] << " first";
+        EXPECT_NEAR(b, 1.0, 0.15) << order[0] << " first";
+    }
+}
+
+TEST_F(CosimAlgorithm, GaussSeidelWithInterpolationIsSecondOrder) {
+    AlgorithmOptions o;
+    o.coupling = Coupling::gaussSeidel;
+    o.extrapolateInputs = true;
+    for (const auto& order : {std::vector<std::string>{"body", "coupler"},
+                              std::vector<std::string>{"coupler", "body"}}) {
+        o.order = order;
+        const auto [a, b] = orders(o);
+        EXPECT_NEAR(a, 2.0, 0.25) << order[0] << " first";
+        EXPECT_NEAR(b, 2.0, 0.25) << order[0] << " first";
+    }
+}
+
+TEST_F(CosimAlgorithm, ExtrapolationPaysOffAtOneMillisecond) {
+    AlgorithmOptions o;
+    o.step_s = 1e-3;
+    o.extrapolateInputs = false;
+    const double plain = maxError(o);
+    o.extrapolateInputs = true;
+    const double extrapolated = maxError(o);
+    EXPECT_LT(plain, 0.1 * 0.05);  // within 5 % of the 0.1 m initial stretch
+    EXPECT_LT(extrapolated, plain / 20.0);
+}
+
+TEST_F(CosimAlgorithm, ThreadedJacobiEqualsSerialBitForBit) {
+    const auto ssd = readSsd(box_->in("two-mass.ssd"));
+    auto trace = [&](std::size_t threads) {
+        AlgorithmOptions o;
+        o.threads = threads;
+        System s(ssd, cache_, sink_);
+        s.enterInitialization(0.0, 0.5, {});
+        s.propagate(2);
+        s.exitInitialization(o);
+        std::vector<double> xs;
+        const auto x = s.instance("coupler").description().at("x").valueReference;
+        s.run(toTicks(0.5, "stop"), o,
+              [&](Ticks) { xs.push_back(s.instance("coupler").getReal(x)); });
+        return xs;
+    };
+    EXPECT_EQ(trace(1), trace(2));
+}
+
+TEST_F(CosimAlgorithm, TickClockHasNoDrift) {
+    const auto ssd = readSsd(box_->in("two-mass.ssd"));
+    AlgorithmOptions o;
+    o.step_s = 0.1;  // not a binary fraction: t += h in doubles would drift
+    System s(ssd, cache_, sink_);
+    s.enterInitialization(0.0, 1.0, {});
+    s.exitInitialization(o);
+    int steps = 0;
+    s.run(toTicks(100.0, "stop"), o, [&](Ticks) { ++steps; });
+    EXPECT_EQ(steps, 1001);  // the start plus 1000 steps, not 1001 steps
+    EXPECT_EQ(s.now(), 100 * kTicksPerSecond);
+    EXPECT_DOUBLE_EQ(s.instance("body").time(), 100.0);
+}
+
+TEST_F(CosimAlgorithm, FailedStepNamesComponentTimeAndReason) {
+    const auto ssd = readSsd(box_->in("two-mass.ssd"));
+    AlgorithmOptions o;
+    o.step_s = 0.01;
+    System s(ssd, cache_, sink_);
+    s.enterInitialization(0.0, 1.0, {{"coupler", "failAt", "0.5"}});
+    s.exitInitialization(o);
+    try {
+        s.run(toTicks(1.0, "stop"), o);
+        ADD_FAILURE() << "the run went past failAt";
+    } catch (const StepError& e) {
+        EXPECT_EQ(e.instance(), "coupler");
+        EXPECT_NEAR(e.time_s(), 0.5, 1e-12);  // the step 0.5 -> 0.51 s passes failAt
+        EXPECT_NE(e.reason().find("failAt reached"), std::string::npos);
+        EXPECT_NE(std::string(e.what()).find("coupler"), std::string::npos);
+    }
+}
+
+TEST_F(CosimAlgorithm, MissingVariableIsNamed) {
+    FmuOptions o;
+    o.dropVariables = {"force"};
+    makeFmu(box_->in("noforce.fmu"), Kind::mass, o);
+    writeText(box_->in("bad.ssd"), ssdText(p_, "noforce.fmu"));
+    const auto ssd = readSsd(box_->in("bad.ssd"));
+    try {
+        System s(ssd, cache_, sink_);
+        ADD_FAILURE() << "a connector without a variable was accepted";
+    } catch (const Error& e) {
+        const std::string m = e.what();
+        EXPECT_NE(m.find("bad.ssd"), std::string::npos) << m;
+        EXPECT_NE(m.find("'force'"), std::string::npos) << m;
+        EXPECT_NE(m.find("body"), std::string::npos) << m;
+    }
+    // A connector the SSD declares with the wrong unit is refused too.
+    writeText(
+        box_->in("unit.ssd"),
+        ssdText(
+            p_, "mass.fmu",
+            R"(<ssd:Connector name="mass" kind="parameter"><ssc:Real unit="g"/></ssd:Connector>)"));
+    try {
+        System s(readSsd(box_->in("unit.ssd")), cache_, sink_);
+        ADD_FAILURE() << "a connector unit mismatch was accepted";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("'mass'"), std::string::npos) << e.what();
+    }
+}
+
+TEST_F(CosimAlgorithm, ResetAllowsAnIdenticalSecondRun) {
+    const auto ssd = readSsd(box_->in("two-mass.ssd"));
+    AlgorithmOptions o;
+    System s(ssd, cache_, sink_);
+    auto once = [&] {
+        s.enterInitialization(0.0, 0.2, {});
+        s.propagate(2);
+        s.exitInitialization(o);
+        s.run(toTicks(0.2, "stop"), o);
+        const double x = s.instance("body").getReal(5);
+        s.terminate();
+        s.reset();
+        return x;
+    };
+    const double first = once();
+    EXPECT_EQ(once(), first);
+    EXPECT_NEAR(first, p_.x1(0.2), 1e-4);
+}
+
+}  // namespace
+}  // namespace cosim::test
