@@ -1,0 +1,78 @@
+// VehicleParameters::validate(): defaults pass, every bad field is named in the message.
+#include <gtest/gtest.h>
+
+#include <functional>
+#include <stdexcept>
+#include <string>
+
+#include "vehicle/parameters.hpp"
+
+namespace {
+
+using vehicle::VehicleParameters;
+
+void expectRejected(const std::function<void(VehicleParameters&)>& spoil,
+                    const std::string& field) {
+    VehicleParameters p;
+    spoil(p);
+    try {
+        p.validate();
+        FAIL() << "validate() accepted a bad " << field;
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find(field), std::string::npos)
+            << "message does not name " << field << ": " << e.what();
+    }
+}
+
+TEST(VehicleCoreParameters, DefaultsAreValidAndMatchPhysicsTable) {
+    const VehicleParameters p;
+    EXPECT_NO_THROW(p.validate());
+    // physics.md §6
+    EXPECT_EQ(p.sprungMass, 21000.0);
+    EXPECT_EQ(p.pitchInertia, 8.0e4);
+    EXPECT_EQ(p.unsprungMass, 400.0);
+    EXPECT_EQ(p.trackStiffness, 2.5e6);
+    EXPECT_EQ(p.trackDamping, 3.0e3);
+    EXPECT_EQ(p.stationPosition[0], 2.25);
+    EXPECT_EQ(p.stationPosition[5], -2.25);
+    EXPECT_EQ(p.driverPosition, 2.0);
+    EXPECT_EQ(p.vehicleSpeed, 4.0);
+    EXPECT_EQ(p.sweepStartFrequency, 0.1);
+    EXPECT_EQ(p.sweepStopFrequency, 30.0);
+    EXPECT_EQ(p.wheelTravelMax, 0.408);
+}
+
+TEST(VehicleCoreParameters, EachBadFieldIsNamed) {
+    expectRejected([](auto& p) { p.sprungMass = 0.0; }, "sprungMass");
+    expectRejected([](auto& p) { p.pitchInertia = -1.0; }, "pitchInertia");
+    expectRejected([](auto& p) { p.unsprungMass = 0.0; }, "unsprungMass");
+    expectRejected([](auto& p) { p.trackStiffness = -5.0; }, "trackStiffness");
+    expectRejected([](auto& p) { p.trackDamping = -1.0; }, "trackDamping");
+    expectRejected([](auto& p) { p.gravity = 0.0; }, "gravity");
+    expectRejected([](auto& p) { p.wheelTravelMax = 0.0; }, "wheelTravelMax");
+    expectRejected([](auto& p) { std::swap(p.stationPosition[1], p.stationPosition[2]); },
+                   "stationPosition[3]");
+    expectRejected([](auto& p) { p.stationPosition[0] = 3.0; }, "stationPosition (sum)");
+    expectRejected([](auto& p) { p.driverPosition = 2.5; }, "driverPosition");
+    expectRejected([](auto& p) { p.driverPosition = -3.0; }, "driverPosition");
+    expectRejected([](auto& p) { p.staticWheelTravel = 0.5; }, "staticWheelTravel");
+    expectRejected([](auto& p) { p.sweepStopFrequency = p.sweepStartFrequency; },
+                   "sweepStopFrequency");
+    expectRejected([](auto& p) { p.sweepStartFrequency = 0.0; }, "sweepStartFrequency");
+    expectRejected([](auto& p) { p.sweepDuration = 0.0; }, "sweepDuration");
+    expectRejected([](auto& p) { p.vehicleSpeed = 0.0; }, "vehicleSpeed");
+    expectRejected([](auto& p) { p.groundVelocityAmplitude = -0.1; }, "groundVelocityAmplitude");
+    expectRejected([](auto& p) { p.sweepLaw = static_cast<vehicle::SweepLaw>(3); }, "sweepLaw");
+    expectRejected([](auto& p) { p.terrainMode = static_cast<vehicle::TerrainMode>(0); },
+                   "terrainMode");
+    expectRejected([](auto& p) { p.rmsStartTime = -1.0; }, "rmsStartTime");
+}
+
+TEST(VehicleCoreParameters, InPhaseTerrainNeedsNoSpeed) {
+    VehicleParameters p;
+    p.inPhaseTerrain = true;
+    p.vehicleSpeed = 0.0;
+    EXPECT_NO_THROW(p.validate());
+}
+
+}  // namespace

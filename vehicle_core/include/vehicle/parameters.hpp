@@ -1,0 +1,59 @@
+// Vehicle (hull, road wheels, terrain) parameters: physics.md §4, §5, §6. SI units throughout.
+#pragma once
+
+#include <array>
+#include <cstddef>
+
+namespace vehicle {
+
+/// Number of wheel stations on one track side (1 = front ... 6 = rear).
+inline constexpr std::size_t kStations = 6;
+
+/// One value per wheel station, index 0 = station 1 (front).
+using StationArray = std::array<double, kStations>;
+
+/// Law of the swept sine's instantaneous frequency (physics.md §4).
+enum class SweepLaw : int {
+    logarithmic = 1,  ///< f(t) = f0·(f1/f0)^(t/T)
+    linear = 2,       ///< f(t) = f0 + (f1 − f0)·t/T
+};
+
+/// Where the ground under the stations comes from.
+enum class TerrainMode : int {
+    sweptSine = 1,  ///< built-in constant-velocity swept sine with station delays
+    external = 2,   ///< ground height and rate per station given from outside
+};
+
+/// Parameters of the 8-DOF half-vehicle (physics.md §6 defaults). Plain data; call validate().
+struct VehicleParameters {
+    // Hull (half vehicle, one track side).
+    double sprungMass = 21000.0;    ///< ms, kg
+    double pitchInertia = 8.0e4;    ///< Is, kg·m²
+    double unsprungMass = 400.0;    ///< mu_i, kg per station
+    double trackStiffness = 2.5e6;  ///< ku_i, N/m (road wheel / track radial)
+    double trackDamping = 3.0e3;    ///< cu_i, N·s/m
+    /// l_i, m, positive forward of the centre of gravity, front (station 1) to rear.
+    StationArray stationPosition = {2.25, 1.35, 0.45, -0.45, -1.35, -2.25};
+    double driverPosition = 2.0;       ///< l_d, m, positive forward of the centre of gravity
+    double staticWheelTravel = 0.175;  ///< δ_s, m, wheel travel at static equilibrium
+    double wheelTravelMax = 0.408;     ///< δ_max, m, travel from full rebound to full bump
+    double gravity = 9.81;             ///< g, m/s²
+
+    // Terrain (physics.md §4).
+    TerrainMode terrainMode = TerrainMode::sweptSine;
+    double groundVelocityAmplitude = 0.3;  ///< V_g, m/s
+    double vehicleSpeed = 4.0;         ///< U, m/s, sets the station delays τ_i = (l_1 − l_i)/U
+    bool inPhaseTerrain = false;       ///< true: τ_i = 0 for every station
+    double sweepStartFrequency = 0.1;  ///< f0, Hz
+    double sweepStopFrequency = 30.0;  ///< f1, Hz
+    double sweepDuration = 60.0;       ///< T, s
+    SweepLaw sweepLaw = SweepLaw::logarithmic;
+
+    // Ride metrics.
+    double rmsStartTime = 0.0;  ///< s, when the ride metrics start counting
+
+    /// Throws std::invalid_argument naming the first bad field, its value and the limit.
+    void validate() const;
+};
+
+}  // namespace vehicle
