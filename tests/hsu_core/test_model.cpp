@@ -311,3 +311,33 @@ TEST(HsuCoreRig, CavitationFloorHoldsOnFastRebound) {
 }
 
 }  // namespace
+
+namespace {
+
+// Fig. 7 at 1 Hz, full stroke: a 1 mm orifice dissipates more than an 8 mm one (paper), with the
+// figures of the independent CVODE implementation of physics.md §8 (9.2 kJ vs 2.7 kJ, no
+// cavitation at 1 Hz).
+TEST(HsuCoreRig, Fig7LoopEnergyFallsWithOrificeSize) {
+    double energy[2] = {0.0, 0.0};
+    const double orifice[2] = {1e-3, 8e-3};
+    for (int i = 0; i < 2; ++i) {
+        hsu::HsuParameters p;
+        p.preOrificeDiameter = orifice[i];
+        hsu::HsuModelOptions opt;
+        opt.floatingPiston = hsu::Relation::table;
+        const hsu::HsuModel model(p, opt);
+        double minP1 = 1e300;
+        runRig(model, 1.0, 2e-5, 2, [&](const RigSample& s, double dt) {
+            if (s.t < 1.0)
+                return;  // second cycle: periodic
+            energy[i] += s.out.strutForce * s.u * dt;
+            minP1 = std::min(minP1, s.out.p1);
+        });
+        EXPECT_GT(minP1, 1e5) << orifice[i];
+    }
+    EXPECT_GT(energy[0], 2.0 * energy[1]);
+    EXPECT_NEAR(energy[0], 9.2e3, 0.05 * 9.2e3);
+    EXPECT_NEAR(energy[1], 2.7e3, 0.05 * 2.7e3);
+}
+
+}  // namespace
