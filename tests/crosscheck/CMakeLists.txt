@@ -1,0 +1,24 @@
+# Cross-checks of the project's master against two independent masters (Python scripts here):
+#   fmpy_master.py / fmpy_vehicle.py   a plain FMPy FMU2Slave loop
+#   libcosim_ride.py                   libcosim (libcosimpy) running an .ssd
+# The checks need ${HSU_PYTHON} (the venv of tools/setup.sh); a script exits with 77 (ctest
+# SKIP) when libcosimpy or an FMU is missing. Tests register only when their targets exist.
+
+set(XCHECK_DIR ${CMAKE_CURRENT_SOURCE_DIR} CACHE INTERNAL "tests/crosscheck")
+
+# The test FMUs of tests/fmu_common are defined after this folder (alphabetical order), so the
+# oscillator check is registered at the end of tests/, when every target is known.
+function(xcheck_register_oscillator)
+    if(NOT (TARGET fmu_test_mass AND TARGET fmu_test_spring))
+        return()
+    endif()
+    set(cosim_args)
+    if(TARGET hsu-cosim AND HSU_XCHECK_OSCILLATOR_COSIM)
+        set(cosim_args --cosim $<TARGET_FILE:hsu-cosim>)
+    endif()
+    add_test(NAME CrosscheckOscillatorMasters
+        COMMAND ${HSU_PYTHON} ${XCHECK_DIR}/check_oscillator.py --fmu-dir ${HSU_FMU_DIR}
+            ${cosim_args})
+    set_tests_properties(CrosscheckOscillatorMasters PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+endfunction()
+cmake_language(DEFER DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/.. CALL xcheck_register_oscillator)
