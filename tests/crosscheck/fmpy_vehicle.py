@@ -30,6 +30,7 @@ STATIONS = 6
 HSU = [f"hsu{i}" for i in range(1, STATIONS + 1)]
 HULL = "hull"
 
+
 def parse_set(text: str) -> tuple[str, str, str]:
     """[COMP.]NAME=VALUE; without a component the name is looked up on the hull (as the
     project's master does for `simulate --set`)."""
@@ -67,18 +68,76 @@ def build(master: Master, args) -> None:
         master.connect(hsu, "wheelForce", HULL, f"wheelForce[{i}]")
 
 
+def solve_static_equilibrium(master: Master, gravity_m_s2: float) -> float:
+    """In initialisation mode: the wheel travel δ_s at which the mean wheelForce of the six HSUs
+    (wheelTravel = δ, wheelTravelRate = 0) carries ms·g/6, found by the secant method from the
+    hull's staticWheelTravel (0.1 m when not positive) and that + 0.01 m, stopping at a residual
+    of 1e-9 of the load (30 iterations at most), as the project's master does (physics.md §5).
+    Sets the hull's staticWheelTravel to δ_s and returns it."""
+    target_N = master.get_real(HULL, "sprungMass") * gravity_m_s2 / STATIONS
+
+    def residual(delta_m: float) -> float:
+        total = 0.0
+        for hsu in HSU:
+            master.set_from_text(hsu, "wheelTravel", repr(delta_m))
+            master.set_from_text(hsu, "wheelTravelRate", "0.0")
+            total += master.get_real(hsu, "wheelForce")
+        return total / STATIONS - target_N
+
+    d0 = master.get_real(HULL, "staticWheelTravel")
+    if not d0 > 0.0:
+        d0 = 0.1
+    d1 = d0 + 0.01
+    f0, f1 = residual(d0), residual(d1)
+    for _ in range(30):
+        if abs(f1) <= 1e-9 * target_N:
+            break
+        if f1 == f0:
+            raise MasterError(f"static equilibrium: wheelForce does not change near {d1} m")
+        d0, f0, d1 = d1, f1, d1 - f1 * (d1 - d0) / (f1 - f0)
+        f1 = residual(d1)
+    if not abs(f1) <= 1e-6 * target_N:
+        raise MasterError(f"static equilibrium: residual {f1:.3g} N at {d1} m")
+    master.set_from_text(HULL, "staticWheelTravel", repr(d1))
+    return d1
+
+
+def stop_time_of(master: Master, args) -> float:
+    """--stop-time, else the hull's sweepDuration (the project's master's rule)."""
+    if args.stop_time is not None:
+        return args.stop_time
+    return master.get_real(HULL, "sweepDuration")
+
+
+def initialise(master: Master, args) -> tuple[float, float]:
+    """The project's master's initialisation: fmi2SetupExperiment (start 0, no stop time), the
+    .ssd bindings then the options, fmi2EnterInitializationMode, static equilibrium, three
+    output-to-input passes, fmi2ExitInitializationMode. Returns (stop time, δ_s)."""
+    master.enter_initialization(0.0, None, vehicle_assignments(args))
+    stop = stop_time_of(master, args)
+    delta_s = solve_static_equilibrium(master, args.gravity) if not args.no_static else float("nan")
+    master.propagate(args.init_passes)
+    master.exit_initialization(not args.no_extrapolation)
+    return stop, delta_s
+
+
+def static_setup(args) -> tuple[float, float]:
+    """(δ_s, stop time) for the options of `args`, from a throw-away set of instances: for
+    masters that cannot run the secant iteration themselves (libcosim)."""
+    with Master() as master:
+        build(master, args)
+        master.enter_initialization(0.0, None, vehicle_assignments(args))
+        return solve_static_equilibrium(master, args.gravity), stop_time_of(master, args)
+
+
 def run(args) -> dict:
     with Master() as master:
         build(master, args)
-        h_ticks = to_ticks(args.step, "step")
-        stop_ticks = to_ticks(args.stop_time, "stop time")
         start = time.perf_counter()
-        master.enter_initialization(0.0, args.stop_time, vehicle_assignments(args))
-        master.propagate(args.init_passes)
-        master.exit_initialization(not args.no_extrapolation)
+        stop, delta_s = initialise(master, args)
         master.run(
-            stop_ticks,
-            h_ticks,
+            to_ticks(stop, "stop time"),
+            to_ticks(args.step, "step"),
             coupling=args.coupling,
             order=args.order.split(",") if args.order else None,
             extrapolate=not args.no_extrapolation,
@@ -90,6 +149,7 @@ def run(args) -> dict:
             "extrapolation": not args.no_extrapolation,
             "step_s": args.step,
             "stop_time_s": master.now_ticks / 1e9,
+            "static_wheel_travel_m": delta_s,
             "driverWeightedRms": master.get_real(HULL, "driverWeightedRms"),
             "wall_time_s": wall,
         }
@@ -99,24 +159,32 @@ def run(args) -> dict:
         return result
 
 
+def add_vehicle_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--step", type=float, default=1e-3, help="communication step, s (default 1 ms)")
+    p.add_argument("--stop-time", type=float, help="stop time, s (default: the hull's sweepDuration)")
+    p.add_argument("--orifice-mm", type=float, help="preOrificeDiameter of every HSU, mm")
+    p.add_argument("--ground-velocity", type=float, help="hull groundVelocityAmplitude, m/s")
+    p.add_argument("--set", action="append", metavar="[COMP.]NAME=VALUE",
+                   help="any other parameter (no component: the hull)")
+    p.add_argument("--gravity", type=float, default=9.81, help="g for the static load, m/s2")
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--hsu", required=True, help="hsu.fmu")
     p.add_argument("--hull", required=True, help="hull.fmu")
     p.add_argument("--ssd", help="take the parameter bindings (and component order) from this .ssd")
-    p.add_argument("--step", type=float, default=1e-3, help="communication step, s (default 1 ms)")
-    p.add_argument("--stop-time", type=float, required=True, help="stop time, s")
-    p.add_argument("--orifice-mm", type=float, help="preOrificeDiameter of every HSU, mm")
-    p.add_argument("--ground-velocity", type=float, help="hull groundVelocityAmplitude, m/s")
-    p.add_argument("--set", action="append", metavar="[COMP.]NAME=VALUE")
+    add_vehicle_options(p)
     p.add_argument("--coupling", choices=["jacobi", "gauss-seidel"], default="jacobi")
     p.add_argument("--order", help="Gauss-Seidel order, comma-separated component names")
     p.add_argument("--no-extrapolation", action="store_true",
                    help="do not pass output derivatives to inputs (plain zero-order hold)")
-    p.add_argument("--init-passes", type=int, default=1,
-                   help="output-to-input passes in initialisation mode")
+    p.add_argument("--init-passes", type=int, default=3,
+                   help="output-to-input passes in initialisation mode (default 3)")
+    p.add_argument("--no-static", action="store_true",
+                   help="keep the hull's staticWheelTravel instead of solving for it")
     args = p.parse_args(argv)
-    if not args.step > 0 or not args.stop_time > 0:
+    if not args.step > 0 or (args.stop_time is not None and not args.stop_time > 0):
         p.error("--step and --stop-time must be positive")
     try:
         result = run(args)

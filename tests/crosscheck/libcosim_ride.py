@@ -33,6 +33,9 @@ import tempfile
 import time
 import xml.etree.ElementTree as ET
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import fmpy_vehicle  # noqa: E402
+
 NS = {
     "ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
     "ssc": "http://ssp-standard.org/SSP1/SystemStructureCommon",
@@ -55,18 +58,9 @@ def q(prefix: str, tag: str) -> str:
     return f"{{{NS[prefix]}}}{tag}"
 
 
-def parse_assignment(text: str) -> tuple[str, str, str]:
-    name, eq, value = text.partition("=")
-    if not eq or not name:
-        raise SetupError(f"'{text}': expected COMPONENT.VARIABLE=VALUE")
-    component, dot, variable = name.partition(".")
-    if not dot or not variable or "[" in component:
-        raise SetupError(f"'{text}': expected COMPONENT.VARIABLE=VALUE")
-    return component, variable, value
-
-
 def vehicle_assignments(args) -> list[tuple[str, str, str]]:
-    """The vehicle options as assignments, in the order the project's master applies them."""
+    """The vehicle options as assignments (on top of the .ssd's bindings), in the order the
+    project's master applies them."""
     out = []
     if args.orifice_mm is not None:
         for c in HSU_COMPONENTS:
@@ -74,8 +68,18 @@ def vehicle_assignments(args) -> list[tuple[str, str, str]]:
     if args.ground_velocity is not None:
         out.append((HULL, "groundVelocityAmplitude", repr(args.ground_velocity)))
     for s in args.set or []:
-        out.append(parse_assignment(s))
+        out.append(fmpy_vehicle.parse_set(s))
     return out
+
+
+def vehicle_static_setup(args, fmus: dict) -> tuple[float, float]:
+    """(δ_s, stop time) of the project's master's initialisation, computed with FMPy instances
+    of the same FMUs (libcosim has no hook for the secant iteration in initialisation mode)."""
+    ns = argparse.Namespace(
+        ssd=args.ssd, hsu=fmus[HSU_COMPONENTS[0]], hull=fmus[HULL], orifice_mm=args.orifice_mm,
+        ground_velocity=args.ground_velocity, set=args.set, gravity=args.gravity,
+        stop_time=args.stop_time)
+    return fmpy_vehicle.static_setup(ns)
 
 
 def model_variables(fmu_path: str) -> dict:
@@ -110,9 +114,27 @@ def value_text_of(parameter: ET.Element) -> tuple[str, str]:
     raise SetupError(f"parameter '{parameter.get('name')}' has no supported value element")
 
 
-def build_ssp_folder(args, folder: str, assignments) -> tuple[str, dict, dict]:
+def resolve_fmus(args) -> dict:
+    """{component: .fmu path}: each source by its file name in --fmu-dir, else relative to the
+    .ssd."""
+    root = ET.parse(args.ssd).getroot()
+    ssd_dir = os.path.dirname(os.path.abspath(args.ssd))
+    fmus = {}
+    for comp in root.iterfind("ssd:System/ssd:Elements/ssd:Component", NS):
+        name, source = comp.get("name"), comp.get("source", "")
+        candidates = ([os.path.join(args.fmu_dir, os.path.basename(source))] if args.fmu_dir else []) + [
+            os.path.join(ssd_dir, source)
+        ]
+        path = next((p for p in candidates if os.path.isfile(p)), None)
+        if path is None:
+            raise SetupError(f"{args.ssd}: component '{name}': FMU '{source}' not found in {candidates}")
+        fmus[name] = path
+    return fmus
+
+
+def build_ssp_folder(args, folder: str, assignments, stop_time: float) -> tuple[str, dict, dict]:
     """Writes the rewritten SystemStructure.ssd and the FMUs into `folder`.
-    Returns (ssd path, {component: fmu path}, {(component, variable): requested text})."""
+    Returns (ssd path, {component: fmu path}, {(component, variable): (variable, requested text)})."""
     tree = ET.parse(args.ssd)
     root = tree.getroot()
     if root.tag != q("ssd", "SystemStructureDescription"):
@@ -121,27 +143,20 @@ def build_ssp_folder(args, folder: str, assignments) -> tuple[str, dict, dict]:
     elements = system.find("ssd:Elements", NS) if system is not None else None
     if elements is None:
         raise SetupError(f"{args.ssd}: no ssd:System/ssd:Elements")
-    ssd_dir = os.path.dirname(os.path.abspath(args.ssd))
+    fmus = resolve_fmus(args)
 
-    components, fmus, bound = {}, {}, {}
+    components, bound = {}, {}
     copied = {}
     for comp in elements.findall("ssd:Component", NS):
-        name, source = comp.get("name"), comp.get("source", "")
-        base = os.path.basename(source)
-        candidates = ([os.path.join(args.fmu_dir, base)] if args.fmu_dir else []) + [
-            os.path.join(ssd_dir, source)
-        ]
-        path = next((p for p in candidates if os.path.isfile(p)), None)
-        if path is None:
-            raise SetupError(f"{args.ssd}: component '{name}': FMU '{source}' not found in {candidates}")
+        name = comp.get("name")
+        path = fmus[name]
+        base = os.path.basename(path)
         if base not in copied:
             shutil.copyfile(path, os.path.join(folder, base))
             copied[base] = path
         elif os.path.abspath(copied[base]) != os.path.abspath(path):
             raise SetupError(f"two different FMUs named {base}")
         comp.set("source", base)
-        components[name] = comp
-        fmus[name] = path
         # merge all parameter sets into one, in document order (later ones win)
         values: dict[str, tuple[str, str]] = {}
         bindings = comp.find("ssd:ParameterBindings", NS)
@@ -188,7 +203,7 @@ def build_ssp_folder(args, folder: str, assignments) -> tuple[str, dict, dict]:
     if experiment is None:
         experiment = ET.SubElement(root, q("ssd", "DefaultExperiment"))
     experiment.set("startTime", "0.0")
-    experiment.set("stopTime", repr(args.stop_time))
+    experiment.set("stopTime", repr(stop_time))
     for old in experiment.findall("ssd:Annotations", NS):
         experiment.remove(old)
     annotations = ET.SubElement(experiment, q("ssd", "Annotations"))
@@ -219,9 +234,19 @@ def run(args, assignments=None, reads=None) -> dict:
     log_output_level(CosimLogLevel.WARNING)
     folder = tempfile.mkdtemp(prefix="xcheck-ssp-")
     try:
+        result = {"master": "libcosim (libcosimpy)", "step_s": args.step}
+        stop_time = args.stop_time
         if assignments is None:
             assignments = vehicle_assignments(args)
-        ssd_path, fmus, bound = build_ssp_folder(args, folder, assignments)
+            if not args.no_static:
+                t0 = time.perf_counter()
+                delta_s, stop_time = vehicle_static_setup(args, resolve_fmus(args))
+                result["static_setup_wall_time_s"] = time.perf_counter() - t0
+                result["static_wheel_travel_m"] = delta_s
+                assignments.append((HULL, "staticWheelTravel", repr(delta_s)))
+        if stop_time is None:
+            raise SetupError("no stop time: give --stop-time")
+        ssd_path, fmus, bound = build_ssp_folder(args, folder, assignments, stop_time)
         start = time.perf_counter()
         try:
             execution = CosimExecution.from_ssp_file(folder)
@@ -231,9 +256,9 @@ def run(args, assignments=None, reads=None) -> dict:
         if not execution.add_observer(observer):
             raise SetupError("libcosim: cannot add the last-value observer")
         step_ticks = int(round(args.step * TICKS_PER_SECOND))
-        stop_ticks = int(round(args.stop_time * TICKS_PER_SECOND))
+        stop_ticks = int(round(stop_time * TICKS_PER_SECOND))
         if stop_ticks % step_ticks != 0:
-            raise SetupError(f"stop time {args.stop_time} s is not a whole number of {args.step} s steps")
+            raise SetupError(f"stop time {stop_time} s is not a whole number of {args.step} s steps")
         steps = stop_ticks // step_ticks
         if not execution.step(steps):
             raise SetupError(f"libcosim: stepping failed: {get_last_error_message()}")
@@ -261,13 +286,11 @@ def run(args, assignments=None, reads=None) -> dict:
         if mismatches:
             raise SetupError("libcosim did not apply: " + "; ".join(mismatches))
 
-        result = {
-            "master": "libcosim (libcosimpy)",
-            "step_s": args.step,
+        result.update({
             "stop_time_s": status.current_time / TICKS_PER_SECOND,
             "steps": steps,
             "wall_time_s": wall,
-        }
+        })
         if reads is None:
             result["driverWeightedRms"] = read_real(HULL, "driverWeightedRms")
             reads = [(HULL, v) for v in ("driverVdv", "heave", "pitch") if v in refs.get(HULL, {})]
@@ -288,17 +311,21 @@ def main(argv=None) -> int:
     p.add_argument("--ssd", required=True, help="the system structure (tools/cosim/ride.ssd)")
     p.add_argument("--fmu-dir", help="folder holding the FMUs named in the .ssd (build/fmus)")
     p.add_argument("--step", type=float, default=1e-3, help="communication step, s")
-    p.add_argument("--stop-time", type=float, required=True, help="stop time, s")
+    p.add_argument("--stop-time", type=float, help="stop time, s (default: the hull's sweepDuration)")
     p.add_argument("--orifice-mm", type=float, help="preOrificeDiameter of every HSU, mm")
     p.add_argument("--ground-velocity", type=float, help="hull groundVelocityAmplitude, m/s")
-    p.add_argument("--set", action="append", metavar="COMP.VAR=VALUE", help="any other parameter")
+    p.add_argument("--set", action="append", metavar="[COMP.]VAR=VALUE",
+                   help="any other parameter (no component: the hull)")
+    p.add_argument("--gravity", type=float, default=9.81, help="g for the static load, m/s2")
+    p.add_argument("--no-static", action="store_true",
+                   help="keep the hull's staticWheelTravel instead of solving for it")
     p.add_argument("--keep", action="store_true", help="keep the temporary SSP folder")
     args = p.parse_args(argv)
-    if not args.step > 0 or not args.stop_time > 0:
+    if not args.step > 0 or (args.stop_time is not None and not args.stop_time > 0):
         p.error("--step and --stop-time must be positive")
     try:
         result = run(args)
-    except SetupError as e:
+    except (SetupError, fmpy_vehicle.MasterError) as e:
         print(f"libcosim_ride.py: {e}", file=sys.stderr)
         return 2
     print(json.dumps(result))
