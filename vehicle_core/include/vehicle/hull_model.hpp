@@ -80,6 +80,17 @@ class StopContactCounter {
     [[nodiscard]] bool outside(std::size_t station) const { return outside_.at(station); }
     void reset();
 
+    /// Everything the counter remembers (to save and restore it, e.g. with an FMU state).
+    struct Snapshot {
+        long contacts = 0;
+        std::array<bool, kStations> outside{};
+    };
+    [[nodiscard]] Snapshot snapshot() const { return {contacts_, outside_}; }
+    void restore(const Snapshot& s) {
+        contacts_ = s.contacts;
+        outside_ = s.outside;
+    }
+
   private:
     double wheelTravelMax_;
     std::array<bool, kStations> outside_{};

@@ -1,0 +1,281 @@
+// The hull FMU model: vehicle_core's 8-DOF hull, the swept-sine terrain, the ISO 2631-1 Wk filter
+// and the ride-metric integrals, all integrated together by CVODE (fmu_common).
+//
+// State vector x (28):
+//   [0, 16)   hull and wheels (vehicle::HullState layout: z_s, θ, z_u1..6, rates)
+//   [16, 24)  Wk filter (continuous state space, input z̈_d, states in m/s²)
+//   24        ∫ a_w² dt since rmsStartTime                 [m²/s³]
+//   25        ∫ a_w⁴ dt since rmsStartTime                 [m⁴/s⁷]
+//   26        kQuadratureScale · ∫ (lifted-off stations)/6 dt   [s]
+//   27        kQuadratureScale · ∫ (stations on a stop) dt      [s]
+// The last two integrate step functions; the scale keeps them out of CVODE's error control (their
+// accuracy follows from the hull states' accuracy) so that each switch does not cut the step.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+#include "fmu/error.hpp"
+#include "fmu/model.hpp"
+#include "hull_variables.hpp"
+#include "vehicle/hull_model.hpp"
+#include "vehicle/parameters.hpp"
+#include "vehicle/terrain.hpp"
+#include "vehicle/weighting.hpp"
+
+namespace {
+
+namespace vr = hull_fmu;
+using vehicle::kStations;
+
+constexpr std::size_t kHullStates = vehicle::HullState::kSize;  // 16
+constexpr std::size_t kFilterStates = 8;                        // Wk
+constexpr std::size_t kFilter0 = kHullStates;
+constexpr std::size_t kIntegralA2 = kFilter0 + kFilterStates;  // 24
+constexpr std::size_t kIntegralA4 = kIntegralA2 + 1;
+constexpr std::size_t kLiftoff = kIntegralA4 + 1;
+constexpr std::size_t kStopTime = kLiftoff + 1;
+constexpr std::size_t kStateCount = kStopTime + 1;  // 28
+constexpr double kQuadratureScale = 1e-6;
+
+class HullFmuModel final : public fmu::Model {
+  public:
+    std::size_t stateCount() const override { return kStateCount; }
+
+    void configure(const fmu::Values& v) override {
+        vehicle::VehicleParameters p;
+        p.sprungMass = v.real(vr::sprungMass);
+        p.pitchInertia = v.real(vr::pitchInertia);
+        p.unsprungMass = v.real(vr::unsprungMass);
+        p.trackStiffness = v.real(vr::trackStiffness);
+        p.trackDamping = v.real(vr::trackDamping);
+        for (std::size_t i = 0; i < kStations; ++i) {
+            p.stationPosition[i] = v.real(vr::stationPosition + i);
+        }
+        p.driverPosition = v.real(vr::driverPosition);
+        p.staticWheelTravel = v.real(vr::staticWheelTravel);
+        p.wheelTravelMax = v.real(vr::wheelTravelMax);
+        p.gravity = v.real(vr::gravity);
+        p.terrainMode = static_cast<vehicle::TerrainMode>(v.integer(vr::terrainMode));
+        p.groundVelocityAmplitude = v.real(vr::groundVelocityAmplitude);
+        p.vehicleSpeed = v.real(vr::vehicleSpeed);
+        p.inPhaseTerrain = v.boolean(vr::inPhaseTerrain);
+        p.sweepStartFrequency = v.real(vr::sweepStartFrequency);
+        p.sweepStopFrequency = v.real(vr::sweepStopFrequency);
+        p.sweepDuration = v.real(vr::sweepDuration);
+        p.sweepLaw = static_cast<vehicle::SweepLaw>(v.integer(vr::sweepLaw));
+        p.rmsStartTime = v.real(vr::rmsStartTime);
+        // Build everything first, then commit: a refused parameter set leaves the old model.
+        std::optional<vehicle::HullModel> hull;
+        std::optional<vehicle::SweptSine> sweep;
+        vehicle::StationArray delays{};
+        try {
+            hull.emplace(p);  // validates
+            sweep.emplace(vehicle::SweptSine::fromVehicle(p));
+            delays = vehicle::stationDelays(p.stationPosition, p.vehicleSpeed, p.inPhaseTerrain);
+        } catch (const std::invalid_argument& e) {
+            throw fmu::Error(e.what());
+        }
+        hull_ = std::move(hull);
+        terrain_.reset();
+        sweep_ = std::move(sweep);
+        terrain_.emplace(*sweep_, delays);
+        wk_ =
+            vehicle::continuousWeighting(vehicle::WeightingParameters::iso(vehicle::Weighting::Wk));
+        if (static_cast<std::size_t>(wk_.order()) != kFilterStates) {
+            throw fmu::Error("hull: the Wk filter has " + std::to_string(wk_.order()) +
+                             " states, expected 8");
+        }
+        stops_.emplace(p.wheelTravelMax);
+        stops_->restore(stopSnapshot_);
+    }
+
+    fmu::IntegratorOptions integratorOptions(const fmu::Values&) const override {
+        fmu::IntegratorOptions o;
+        o.relativeTolerance = 1e-6;
+        o.absoluteTolerance = 1e-8;
+        o.maxSteps = 200000;
+        return o;
+    }
+
+    void initialState(const fmu::Values&, double t, std::span<double> x) override {
+        std::fill(x.begin(), x.end(), 0.0);  // static equilibrium, filter at rest
+        startTime_ = t;
+        peakWeighted_ = 0.0;
+        stopSnapshot_ = {};
+        if (stops_) {
+            stops_->reset();
+        }
+    }
+
+    void derivatives(const fmu::Values& v, double t, std::span<const double> x,
+                     std::span<double> dxdt) override {
+        const Evaluation e = evaluate(v, t, x);
+        const auto d = e.hull.derivative.toVector();
+        std::copy(d.begin(), d.end(), dxdt.begin());
+
+        // Wk filter: ẋ_f = A·x_f + B·z̈_d
+        const double u = e.hull.driverAcceleration;
+        for (std::size_t i = 0; i < kFilterStates; ++i) {
+            double s = wk_.B(static_cast<Eigen::Index>(i)) * u;
+            for (std::size_t j = 0; j < kFilterStates; ++j) {
+                s += wk_.A(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) *
+                     x[kFilter0 + j];
+            }
+            dxdt[kFilter0 + i] = s;
+        }
+
+        const bool counting = t >= hull_->parameters().rmsStartTime;
+        const double aw2 = e.weighted * e.weighted;
+        dxdt[kIntegralA2] = counting ? aw2 : 0.0;
+        dxdt[kIntegralA4] = counting ? aw2 * aw2 : 0.0;
+        double lifted = 0.0;
+        double onStop = 0.0;
+        const double travelMax = hull_->parameters().wheelTravelMax;
+        for (std::size_t i = 0; i < kStations; ++i) {
+            lifted += e.hull.liftedOff[i];
+            const double delta = e.travel.travel[i];
+            onStop += (delta < 0.0 || delta > travelMax) ? 1.0 : 0.0;
+        }
+        dxdt[kLiftoff] =
+            counting ? kQuadratureScale * lifted / static_cast<double>(kStations) : 0.0;
+        dxdt[kStopTime] = counting ? kQuadratureScale * onStop : 0.0;
+    }
+
+    void outputs(fmu::Values& v, double t, std::span<const double> x) override {
+        const Evaluation e = evaluate(v, t, x);
+        const auto& s = e.state;
+        for (std::size_t i = 0; i < kStations; ++i) {
+            v.setReal(vr::wheelTravel + i, e.travel.travel[i]);
+            v.setReal(vr::wheelTravelRate + i, e.travel.rate[i]);
+            v.setReal(vr::groundHeight + i, e.ground.height[i]);
+            v.setReal(vr::groundRate + i, e.ground.rate[i]);
+            v.setReal(vr::trackForce + i, e.hull.trackForce[i]);
+            v.setReal(vr::wheelPosition + i, s.wheel[i]);
+            v.setReal(vr::wheelAcceleration + i, e.hull.derivative.wheelRate[i]);
+        }
+        v.setReal(vr::heave, s.heave);
+        v.setReal(vr::pitch, s.pitch);
+        v.setReal(vr::heaveRate, s.heaveRate);
+        v.setReal(vr::pitchRate, s.pitchRate);
+        v.setReal(vr::heaveAcceleration, e.hull.heaveAcceleration);
+        v.setReal(vr::pitchAcceleration, e.hull.pitchAcceleration);
+        v.setReal(vr::driverAcceleration, e.hull.driverAcceleration);
+        v.setReal(vr::driverWeightedAcceleration, e.weighted);
+
+        const double counted = t - std::max(hull_->parameters().rmsStartTime, startTime_);
+        const bool any = counted > 0.0;
+        v.setReal(vr::driverWeightedRms,
+                  any ? std::sqrt(std::max(0.0, x[kIntegralA2]) / counted) : 0.0);
+        v.setReal(vr::driverVdv, std::pow(std::max(0.0, x[kIntegralA4]), 0.25));
+        v.setReal(vr::driverPeakAcceleration, peakWeighted_);
+        v.setReal(vr::liftoffFraction, any ? x[kLiftoff] / kQuadratureScale / counted : 0.0);
+        v.setReal(vr::stopContactTime, x[kStopTime] / kQuadratureScale);
+        v.setInteger(vr::stopContacts, static_cast<std::int32_t>(stops_->contacts()));
+        v.setReal(vr::sweepFrequency, sweepActive() ? sweep_->frequency(t - startTime_) : 0.0);
+    }
+
+    void stepCompleted(fmu::Values& v, double t, std::span<double> x) override {
+        if (t < hull_->parameters().rmsStartTime) {
+            return;
+        }
+        const Evaluation e = evaluate(v, t, x);
+        stops_->update(e.travel.travel);
+        stopSnapshot_ = stops_->snapshot();
+        peakWeighted_ = std::max(peakWeighted_, std::abs(e.weighted));
+    }
+
+    // Model data saved with an FMU state, packed field by field (no padding bytes):
+    // start time, peak |a_w|, stop contacts, one byte per station "on a stop".
+    static constexpr std::size_t kExtraSize = 2 * sizeof(double) + sizeof(std::int64_t) + kStations;
+
+    std::vector<std::byte> saveExtra() const override {
+        std::vector<std::byte> bytes(kExtraSize);
+        std::byte* out = bytes.data();
+        const auto contacts = static_cast<std::int64_t>(stopSnapshot_.contacts);
+        std::memcpy(out, &startTime_, sizeof(double));
+        std::memcpy(out + sizeof(double), &peakWeighted_, sizeof(double));
+        std::memcpy(out + 2 * sizeof(double), &contacts, sizeof contacts);
+        for (std::size_t i = 0; i < kStations; ++i) {
+            out[2 * sizeof(double) + sizeof contacts + i] =
+                std::byte{static_cast<unsigned char>(stopSnapshot_.outside[i] ? 1 : 0)};
+        }
+        return bytes;
+    }
+
+    void restoreExtra(std::span<const std::byte> bytes) override {
+        if (bytes.size() != kExtraSize) {
+            throw fmu::Error("hull: FMU state has " + std::to_string(bytes.size()) +
+                             " bytes of model data, expected " + std::to_string(kExtraSize));
+        }
+        const std::byte* in = bytes.data();
+        std::int64_t contacts = 0;
+        std::memcpy(&startTime_, in, sizeof(double));
+        std::memcpy(&peakWeighted_, in + sizeof(double), sizeof(double));
+        std::memcpy(&contacts, in + 2 * sizeof(double), sizeof contacts);
+        stopSnapshot_.contacts = static_cast<long>(contacts);
+        for (std::size_t i = 0; i < kStations; ++i) {
+            stopSnapshot_.outside[i] = in[2 * sizeof(double) + sizeof contacts + i] != std::byte{0};
+        }
+        if (stops_) {
+            stops_->restore(stopSnapshot_);
+        }
+    }
+
+  private:
+    struct Evaluation {
+        vehicle::HullState state;
+        vehicle::WheelTravel travel;
+        vehicle::GroundInput ground;
+        vehicle::HullResponse hull;
+        double weighted = 0.0;  // a_w, m/s²
+    };
+
+    bool sweepActive() const {
+        return hull_->parameters().terrainMode == vehicle::TerrainMode::sweptSine;
+    }
+
+    Evaluation evaluate(const fmu::Values& v, double t, std::span<const double> x) const {
+        Evaluation e;
+        e.state = vehicle::HullState::fromVector(x.data());
+        e.travel = hull_->wheelTravel(e.state);
+        if (sweepActive()) {
+            e.ground = terrain_->at(t - startTime_);
+        } else {
+            for (std::size_t i = 0; i < kStations; ++i) {
+                e.ground.height[i] = v.real(vr::terrainHeight + i);
+                e.ground.rate[i] = v.real(vr::terrainRate + i);
+            }
+        }
+        vehicle::StationArray fs{};
+        for (std::size_t i = 0; i < kStations; ++i) {
+            fs[i] = v.real(vr::wheelForce + i);
+        }
+        e.hull = hull_->evaluate(e.state, fs, e.ground);
+        double aw = wk_.D * e.hull.driverAcceleration;
+        for (std::size_t j = 0; j < kFilterStates; ++j) {
+            aw += wk_.C(static_cast<Eigen::Index>(j)) * x[kFilter0 + j];
+        }
+        e.weighted = aw;
+        return e;
+    }
+
+    std::optional<vehicle::HullModel> hull_;
+    std::optional<vehicle::SweptSine> sweep_;
+    std::optional<vehicle::StationTerrain> terrain_;
+    vehicle::StateSpaceFilter wk_;
+    std::optional<vehicle::StopContactCounter> stops_;
+    vehicle::StopContactCounter::Snapshot stopSnapshot_{};
+    double startTime_ = 0.0;     // s, the instance's start time (sweep time origin)
+    double peakWeighted_ = 0.0;  // m/s²
+};
+
+}  // namespace
+
+std::unique_ptr<fmu::Model> fmu::createModel(const ModelEnvironment&) {
+    return std::make_unique<HullFmuModel>();
+}
