@@ -17,29 +17,34 @@
 
 namespace fmi2test {
 
-#define FMI2TEST_FUNCTIONS(X)                                                                   \
-    X(GetTypesPlatform) X(GetVersion) X(SetDebugLogging) X(Instantiate) X(FreeInstance)        \
-    X(SetupExperiment) X(EnterInitializationMode) X(ExitInitializationMode) X(Terminate)       \
-    X(Reset) X(GetReal) X(GetInteger) X(GetBoolean) X(GetString) X(SetReal) X(SetInteger)      \
-    X(SetBoolean) X(SetString) X(GetFMUstate) X(SetFMUstate) X(FreeFMUstate)                   \
-    X(SerializedFMUstateSize) X(SerializeFMUstate) X(DeSerializeFMUstate)                      \
-    X(GetDirectionalDerivative) X(SetRealInputDerivatives) X(GetRealOutputDerivatives)         \
-    X(DoStep) X(CancelStep) X(GetStatus) X(GetRealStatus) X(GetIntegerStatus)                  \
-    X(GetBooleanStatus) X(GetStringStatus)
+#define FMI2TEST_FUNCTIONS(X)                                                                 \
+    X(GetTypesPlatform)                                                                       \
+    X(GetVersion) X(SetDebugLogging) X(Instantiate) X(FreeInstance) X(SetupExperiment)        \
+        X(EnterInitializationMode) X(ExitInitializationMode) X(Terminate) X(Reset) X(GetReal) \
+            X(GetInteger) X(GetBoolean) X(GetString) X(SetReal) X(SetInteger) X(SetBoolean)   \
+                X(SetString) X(GetFMUstate) X(SetFMUstate) X(FreeFMUstate)                    \
+                    X(SerializedFMUstateSize) X(SerializeFMUstate) X(DeSerializeFMUstate)     \
+                        X(GetDirectionalDerivative) X(SetRealInputDerivatives)                \
+                            X(GetRealOutputDerivatives) X(DoStep) X(CancelStep) X(GetStatus)  \
+                                X(GetRealStatus) X(GetIntegerStatus) X(GetBooleanStatus)      \
+                                    X(GetStringStatus)
 
 class Library {
-public:
+  public:
     explicit Library(const std::string& path) {
         handle_ = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
-        if (!handle_) throw std::runtime_error(std::string("dlopen failed: ") + dlerror());
-#define FMI2TEST_LOAD(name)                                                              \
-    name = reinterpret_cast<fmi2##name##TYPE*>(dlsym(handle_, "fmi2" #name));           \
-    if (!name) throw std::runtime_error("missing symbol fmi2" #name " in " + path);
+        if (!handle_)
+            throw std::runtime_error(std::string("dlopen failed: ") + dlerror());
+#define FMI2TEST_LOAD(name)                                                   \
+    name = reinterpret_cast<fmi2##name##TYPE*>(dlsym(handle_, "fmi2" #name)); \
+    if (!name)                                                                \
+        throw std::runtime_error("missing symbol fmi2" #name " in " + path);
         FMI2TEST_FUNCTIONS(FMI2TEST_LOAD)
 #undef FMI2TEST_LOAD
     }
     ~Library() {
-        if (handle_) dlclose(handle_);
+        if (handle_)
+            dlclose(handle_);
     }
     Library(const Library&) = delete;
     Library& operator=(const Library&) = delete;
@@ -48,7 +53,7 @@ public:
     FMI2TEST_FUNCTIONS(FMI2TEST_MEMBER)
 #undef FMI2TEST_MEMBER
 
-private:
+  private:
     void* handle_ = nullptr;
 };
 
@@ -78,13 +83,15 @@ struct LogSink {
     std::string all() {
         std::lock_guard lock(mutex);
         std::string s;
-        for (const auto& m : messages) s += m + "\n";
+        for (const auto& m : messages)
+            s += m + "\n";
         return s;
     }
     bool contains(const std::string& text) {
         std::lock_guard lock(mutex);
         for (const auto& m : messages) {
-            if (m.find(text) != std::string::npos) return true;
+            if (m.find(text) != std::string::npos)
+                return true;
         }
         return false;
     }
@@ -103,7 +110,8 @@ inline std::string readGuid(const std::string& fmuDir) {
     s << in.rdbuf();
     const std::string text = s.str();
     const auto at = text.find("guid=\"");
-    if (at == std::string::npos) throw std::runtime_error("no guid in " + fmuDir);
+    if (at == std::string::npos)
+        throw std::runtime_error("no guid in " + fmuDir);
     const auto end = text.find('"', at + 6);
     return text.substr(at + 6, end - at - 6);
 }

@@ -290,14 +290,16 @@ void CvodeIntegrator::advanceTo(double tout, std::span<double> x) {
                        ")";
     if (!m.callbackError.empty())
         what += ": " + m.callbackError;
+    // recoverable: the importer may retry with a smaller communication step (fmi2Discard);
+    // CV_RHSFUNC_FAIL means the model threw something other than fmu::Discard (fmi2Error)
     bool recoverable = false;
     switch (flag) {
         case CV_TOO_MUCH_WORK:
         case CV_TOO_MUCH_ACC:
         case CV_ERR_FAILURE:
         case CV_CONV_FAILURE:
-        case CV_RHSFUNC_FAIL:
         case CV_FIRST_RHSFUNC_ERR:
+        case CV_UNREC_RHSFUNC_ERR:
         case CV_REPTD_RHSFUNC_ERR:
         case CV_TOO_CLOSE:
             recoverable = true;

@@ -1,0 +1,183 @@
+// FMU state get/set/serialize and thread independence, through the C API.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <thread>
+#include <vector>
+
+#include "fmu_harness.hpp"
+
+using harness::Instance;
+namespace M = test_fmus::mass;
+
+namespace {
+
+constexpr double kStep = 0.01;
+
+// The outputs after each step, with an input that changes at every communication point.
+struct Trace {
+    std::vector<double> x, v, a;
+    std::vector<int> steps;
+    bool operator==(const Trace& o) const {
+        auto same = [](const std::vector<double>& p, const std::vector<double>& q) {
+            return p.size() == q.size() &&
+                   (p.empty() || std::memcmp(p.data(), q.data(), p.size() * sizeof(double)) == 0);
+        };
+        return same(x, o.x) && same(v, o.v) && same(a, o.a) && steps == o.steps;
+    }
+};
+
+void configure(Instance& i) {
+    i.setReal(M::massValue, 1.5);
+    i.setReal(M::stiffness, 40.0);
+    i.setReal(M::damping, 0.8);
+    i.setReal(M::x0, 0.02);
+}
+
+void run(Instance& i, int from, int to, Trace& trace) {
+    const fmi2ValueReference out[] = {M::position, M::velocity, M::acceleration};
+    const fmi2ValueReference sc = M::stepCount;
+    for (int k = from; k < to; ++k) {
+        const double t = k * kStep;
+        ASSERT_EQ(i.setReal(M::force, std::sin(7.0 * t)), fmi2OK);
+        ASSERT_EQ(i.step(t, kStep), fmi2OK) << i.sink.all();
+        double y[3];
+        fmi2Integer n;
+        ASSERT_EQ(i.lib().GetReal(i.c, out, 3, y), fmi2OK);
+        ASSERT_EQ(i.lib().GetInteger(i.c, &sc, 1, &n), fmi2OK);
+        trace.x.push_back(y[0]);
+        trace.v.push_back(y[1]);
+        trace.a.push_back(y[2]);
+        trace.steps.push_back(n);
+    }
+}
+
+// Steps with a smooth input given through input derivatives (CVODE keeps its history).
+void runSmooth(Instance& i, int from, int to, Trace& trace) {
+    const fmi2ValueReference f = M::force;
+    const fmi2Integer one = 1;
+    const double slope = 0.5;
+    if (from == 0) {
+        ASSERT_EQ(i.lib().SetRealInputDerivatives(i.c, &f, 1, &one, &slope), fmi2OK);
+    }
+    for (int k = from; k < to; ++k) {
+        ASSERT_EQ(i.step(k * kStep, kStep), fmi2OK) << i.sink.all();
+        trace.x.push_back(i.real(M::position));
+        trace.v.push_back(i.real(M::velocity));
+        trace.a.push_back(i.real(M::acceleration));
+    }
+}
+
+}  // namespace
+
+TEST(FmuCommonState, SaveContinueEqualsRestoreContinueBitForBit) {
+    for (const bool smooth : {false, true}) {
+        auto runner = smooth ? runSmooth : run;
+        Instance i(harness::mass());
+        configure(i);
+        i.initialize();
+        Trace before, continued, restored;
+        runner(i, 0, 30, before);
+        fmi2FMUstate state = nullptr;
+        ASSERT_EQ(i.lib().GetFMUstate(i.c, &state), fmi2OK);
+        runner(i, 30, 80, continued);
+        ASSERT_EQ(i.lib().SetFMUstate(i.c, state), fmi2OK) << i.sink.all();
+        runner(i, 30, 80, restored);
+        EXPECT_TRUE(continued == restored) << "smooth=" << smooth;
+        if (!smooth) {
+            EXPECT_EQ(restored.steps.back(), 80);  // the model's extra data came back
+        }
+        ASSERT_EQ(i.lib().FreeFMUstate(i.c, &state), fmi2OK);
+        EXPECT_EQ(state, nullptr);
+    }
+}
+
+TEST(FmuCommonState, SerializedStateRestoresInAFreshInstance) {
+    Instance a(harness::mass());
+    configure(a);
+    a.initialize();
+    Trace warmup, continued, restored;
+    run(a, 0, 25, warmup);
+    fmi2FMUstate state = nullptr;
+    ASSERT_EQ(a.lib().GetFMUstate(a.c, &state), fmi2OK);
+    size_t size = 0;
+    ASSERT_EQ(a.lib().SerializedFMUstateSize(a.c, state, &size), fmi2OK);
+    std::vector<fmi2Byte> bytes(size);
+    ASSERT_EQ(a.lib().SerializeFMUstate(a.c, state, bytes.data(), size), fmi2OK);
+    a.lib().FreeFMUstate(a.c, &state);
+    run(a, 25, 60, continued);
+
+    Instance b(harness::mass(), "fresh");  // just instantiated, parameters at their starts
+    fmi2FMUstate copy = nullptr;
+    ASSERT_EQ(b.lib().DeSerializeFMUstate(b.c, bytes.data(), size, &copy), fmi2OK) << b.sink.all();
+    ASSERT_EQ(b.lib().SetFMUstate(b.c, copy), fmi2OK) << b.sink.all();
+    EXPECT_EQ(b.real(M::massValue), 1.5);
+    run(b, 25, 60, restored);
+    EXPECT_TRUE(continued == restored);
+    b.lib().FreeFMUstate(b.c, &copy);
+}
+
+TEST(FmuCommonState, ForeignTruncatedOrCorruptedBlobsAreRefused) {
+    Instance a(harness::mass());
+    a.initialize();
+    fmi2FMUstate state = nullptr;
+    ASSERT_EQ(a.lib().GetFMUstate(a.c, &state), fmi2OK);
+    size_t size = 0;
+    ASSERT_EQ(a.lib().SerializedFMUstateSize(a.c, state, &size), fmi2OK);
+    std::vector<fmi2Byte> bytes(size);
+    ASSERT_EQ(a.lib().SerializeFMUstate(a.c, state, bytes.data(), size), fmi2OK);
+    EXPECT_EQ(a.lib().SerializeFMUstate(a.c, state, bytes.data(), size - 1), fmi2Error);
+    a.lib().FreeFMUstate(a.c, &state);
+
+    auto refused = [&](std::vector<fmi2Byte> blob, const char* reason) {
+        Instance b(harness::mass(), "b");
+        fmi2FMUstate s = nullptr;
+        EXPECT_EQ(b.lib().DeSerializeFMUstate(b.c, blob.data(), blob.size(), &s), fmi2Error)
+            << reason;
+        EXPECT_EQ(s, nullptr);
+        EXPECT_TRUE(b.sink.contains(reason)) << b.sink.all();
+    };
+    refused(std::vector<fmi2Byte>(bytes.begin(), bytes.end() - 5), "size");
+    refused(std::vector<fmi2Byte>(bytes.begin(), bytes.begin() + 10), "too short");
+    auto flipped = bytes;
+    flipped[flipped.size() / 2] ^= 0x40;
+    refused(flipped, "checksum");
+    auto magic = bytes;
+    magic[0] = 'X';
+    refused(magic, "bad magic");
+
+    // a state of another FMU (spring) is refused by its GUID
+    Instance s(harness::spring());
+    s.initialize();
+    fmi2FMUstate ss = nullptr;
+    ASSERT_EQ(s.lib().GetFMUstate(s.c, &ss), fmi2OK);
+    size_t n = 0;
+    s.lib().SerializedFMUstateSize(s.c, ss, &n);
+    std::vector<fmi2Byte> springBytes(n);
+    s.lib().SerializeFMUstate(s.c, ss, springBytes.data(), n);
+    s.lib().FreeFMUstate(s.c, &ss);
+    refused(springBytes, "GUID");
+}
+
+TEST(FmuCommonState, TwoInstancesOnTwoThreadsMatchOneAlone) {
+    Trace alone;
+    {
+        Instance i(harness::mass(), "alone");
+        configure(i);
+        i.initialize();
+        run(i, 0, 300, alone);
+    }
+    Trace t1, t2;
+    auto worker = [](const char* name, Trace* out) {
+        Instance i(harness::mass(), name);
+        configure(i);
+        i.initialize();
+        run(i, 0, 300, *out);
+    };
+    std::thread a(worker, "thread1", &t1), b(worker, "thread2", &t2);
+    a.join();
+    b.join();
+    EXPECT_TRUE(t1 == alone);
+    EXPECT_TRUE(t2 == alone);
+}
