@@ -95,9 +95,10 @@ TEST(FmuCommonCvode, TooMuchWorkIsRecoverableWithCvodesFlagAndMessageRouted) {
     } catch (const IntegrationError& e) {
         EXPECT_TRUE(e.recoverable());
         EXPECT_NE(std::string(e.what()).find("CV_TOO_MUCH_WORK"), std::string::npos) << e.what();
+        // CVODE's own message ("mxstep steps taken before reaching tout") is in the error
+        EXPECT_NE(std::string(e.what()).find("mxstep"), std::string::npos) << e.what();
     }
-    ASSERT_FALSE(messages.empty());  // CVODE's own message reached the sink, not stderr
-    EXPECT_NE(messages.front().find("mxstep"), std::string::npos) << messages.front();
+    EXPECT_TRUE(messages.empty());  // errors are not sent twice (and never to stderr)
     EXPECT_FALSE(cv.initialised());
 }
 

@@ -2,7 +2,11 @@
 // derivatives, argument checks, logging, instantiation checks.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
+#include <cstdio>
+#include <functional>
 #include <limits>
 
 #include "fmu_harness.hpp"
@@ -404,4 +408,34 @@ TEST(FmuCommonApi, DebugLoggingCategories) {
     ASSERT_EQ(i.sink.messages.size(), 1u);
     EXPECT_EQ(i.sink.categories[0], "logStatusError");
     EXPECT_EQ(i.sink.statuses[0], fmi2Error);
+}
+
+TEST(FmuCommonApi, NothingIsPrintedToStderrOrStdout) {
+    std::fflush(stderr);
+    std::fflush(stdout);
+    std::FILE* capture = std::tmpfile();
+    ASSERT_NE(capture, nullptr);
+    const int savedErr = dup(2), savedOut = dup(1);
+    dup2(fileno(capture), 2);
+    dup2(fileno(capture), 1);
+    {
+        Instance i(harness::mass(), "quiet");
+        i.setReal(M::failAfterTime, 0.1);
+        i.initialize();
+        i.step(0.0, 0.1);
+        i.step(0.1, 0.1);  // CVODE fails: its message must go to the logger only
+        i.step(0.5, 0.1);  // illegal: error state
+        Instance j(harness::mass(), "quiet2");
+        j.lib().SetReal(j.c, nullptr, 1, nullptr);
+        i.sink.clear();
+    }
+    std::fflush(stderr);
+    std::fflush(stdout);
+    dup2(savedErr, 2);
+    dup2(savedOut, 1);
+    close(savedErr);
+    close(savedOut);
+    std::fseek(capture, 0, SEEK_END);
+    EXPECT_EQ(std::ftell(capture), 0L);
+    std::fclose(capture);
 }

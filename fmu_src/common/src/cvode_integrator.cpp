@@ -100,6 +100,7 @@ struct CvodeIntegrator::Impl {
     bool initialised = false;
     double t = 0.0;
     std::string callbackError;  // message of the last exception thrown inside a callback
+    std::string cvodeMessage;   // CVODE's own message of the last error
 
     ~Impl() {
         if (cvode)
@@ -172,17 +173,22 @@ struct CvodeIntegrator::Impl {
         }
     }
 
+    // Warnings go to the sink at once; error messages are kept and put into the
+    // IntegrationError, so the instance logs each failure once, with the status it returns.
     static void errorHandler(int code, const char* module, const char* function, char* msg,
                              void* user) {
         auto* self = static_cast<Impl*>(user);
-        if (!self->sink)
-            return;
         try {
-            self->sink(code == CV_WARNING, std::string(module ? module : "CVODE") + " " +
-                                               (function ? function : "") + ": " +
-                                               (msg ? msg : ""));
+            const std::string text = std::string(module ? module : "CVODE") + " " +
+                                     (function ? function : "") + ": " + (msg ? msg : "");
+            if (code == CV_WARNING) {
+                if (self->sink)
+                    self->sink(true, text);
+            } else {
+                self->cvodeMessage = text;
+            }
         } catch (...) {
-            // a logger must not throw through C code
+            // nothing may throw through C code
         }
     }
 };
@@ -263,6 +269,7 @@ void CvodeIntegrator::advanceTo(double tout, std::span<double> x) {
                     " is not after the current time " + std::to_string(m.t));
     }
     m.callbackError.clear();
+    m.cvodeMessage.clear();
     int flag = CVodeSetStopTime(m.cvode, tout);
     if (flag >= 0) {
         realtype tret = m.t;
@@ -290,6 +297,8 @@ void CvodeIntegrator::advanceTo(double tout, std::span<double> x) {
                        ")";
     if (!m.callbackError.empty())
         what += ": " + m.callbackError;
+    if (!m.cvodeMessage.empty())
+        what += " [" + m.cvodeMessage + "]";
     // recoverable: the importer may retry with a smaller communication step (fmi2Discard);
     // CV_RHSFUNC_FAIL means the model threw something other than fmu::Discard (fmi2Error)
     bool recoverable = false;

@@ -56,7 +56,8 @@ class CvodeIntegrator {
     // Optional analytic Jacobian (empty: CVODE's difference quotients).
     using Jacobian = std::function<void(double t, std::span<const double> x,
                                         std::span<const double> fx, JacobianRef& jac)>;
-    // Receives CVODE's warnings (warning = true) and error messages.
+    // Receives CVODE's warnings (warning = true); CVODE's error messages are part of the
+    // IntegrationError instead (nothing goes to stderr).
     using MessageSink = std::function<void(bool warning, const std::string& message)>;
 
     CvodeIntegrator(std::size_t stateCount, const IntegratorOptions& options, Rhs rhs,
