@@ -172,7 +172,7 @@ class HullFmuModel final : public fmu::Model {
         v.setReal(vr::driverWeightedRms,
                   any ? std::sqrt(std::max(0.0, x[kIntegralA2]) / counted) : 0.0);
         v.setReal(vr::driverVdv, std::pow(std::max(0.0, x[kIntegralA4]), 0.25));
-        v.setReal(vr::driverPeakAcceleration, peakWeighted_);
+        v.setReal(vr::driverPeakWeightedAcceleration, peakWeighted_);
         v.setReal(vr::liftoffFraction, any ? x[kLiftoff] / kQuadratureScale / counted : 0.0);
         v.setReal(vr::stopContactTime, x[kStopTime] / kQuadratureScale);
         v.setInteger(vr::stopContacts, static_cast<std::int32_t>(stops_->contacts()));

@@ -66,6 +66,15 @@ std::string station(const char* base, std::size_t i) {
     return std::string(base) + "[" + std::to_string(i + 1) + "]";
 }
 
+// The description of a per-station variable names its station.
+RealSpec atStation(RealSpec s, std::size_t i) {
+    s.description += " (station " + std::to_string(i + 1) +
+                     (i == 0                        ? ", front)"
+                      : i + 1 == vehicle::kStations ? ", rear)"
+                                                    : ")");
+    return s;
+}
+
 ModelInfo makeInfo() {
     using namespace hull_fmu;
     const vehicle::VehicleParameters d;  // the defaults (physics.md §6)
@@ -84,18 +93,20 @@ ModelInfo makeInfo() {
     auto& vars = info.variables;
 
     for (std::size_t i = 0; i < vehicle::kStations; ++i) {
-        vars.push_back(input(station("wheelForce", i), wheelForce + i, staticWheelForce,
-                             {"N",
-                              "force of suspension unit i on hull and wheel (HSU wheelForce), "
-                              "positive pushes the hull up"}));
+        vars.push_back(
+            input(station("wheelForce", i), wheelForce + i, staticWheelForce,
+                  atStation({"N",
+                             "force of the suspension unit on hull and wheel (HSU wheelForce), "
+                             "positive pushes the hull up"},
+                            i)));
     }
     for (std::size_t i = 0; i < vehicle::kStations; ++i) {
         vars.push_back(input(station("terrainHeight", i), terrainHeight + i, 0.0,
-                             {"m", "ground under station i (terrainMode = 2)", "mm"}));
+                             atStation({"m", "ground height (terrainMode = 2)", "mm"}, i)));
     }
     for (std::size_t i = 0; i < vehicle::kStations; ++i) {
         vars.push_back(input(station("terrainRate", i), terrainRate + i, 0.0,
-                             {"m/s", "rate of the ground under station i (terrainMode = 2)"}));
+                             atStation({"m/s", "ground rate (terrainMode = 2)"}, i)));
     }
 
     struct PerStation {
@@ -108,9 +119,9 @@ ModelInfo makeInfo() {
          wheelTravel,
          {"m", "wheel travel δ_i = δ_s + z_ui − (z_s + l_i·θ), 0 at full rebound, bump +", "mm"}},
         {"wheelTravelRate", wheelTravelRate, {"m/s", "dδ_i/dt"}},
-        {"groundHeight", groundHeight, {"m", "terrain height under station i", "mm"}},
-        {"groundRate", groundRate, {"m/s", "terrain rate under station i"}},
-        {"trackForce", trackForce, {"N", "ground force on road wheel i (0 while lifted off)"}},
+        {"groundHeight", groundHeight, {"m", "terrain height", "mm"}},
+        {"groundRate", groundRate, {"m/s", "terrain rate"}},
+        {"trackForce", trackForce, {"N", "ground force on the road wheel (0 while lifted off)"}},
         {"wheelPosition",
          wheelPosition,
          {"m", "road-wheel displacement z_ui from static equilibrium", "mm"}},
@@ -118,7 +129,7 @@ ModelInfo makeInfo() {
     };
     for (const auto& p : perStation) {
         for (std::size_t i = 0; i < vehicle::kStations; ++i) {
-            vars.push_back(output(station(p.name, i), p.base + i, p.spec));
+            vars.push_back(output(station(p.name, i), p.base + i, atStation(p.spec, i)));
         }
     }
 
@@ -143,7 +154,7 @@ ModelInfo makeInfo() {
                           {"m/s1.75",
                            "vibration dose value of the weighted acceleration since "
                            "rmsStartTime"}));
-    vars.push_back(output("driverPeakAcceleration", driverPeakAcceleration,
+    vars.push_back(output("driverPeakWeightedAcceleration", driverPeakWeightedAcceleration,
                           {"m/s2",
                            "largest |driverWeightedAcceleration| at the communication "
                            "points since rmsStartTime"}));
@@ -230,9 +241,9 @@ ModelInfo makeInfo() {
     vars.push_back(parameter("trackDamping", trackDamping, d.trackDamping,
                              {"N.s/m", "cu, road-wheel/track damping", "", 0.0}));
     for (std::size_t i = 0; i < vehicle::kStations; ++i) {
-        vars.push_back(parameter(station("stationPosition", i), stationPosition + i,
-                                 d.stationPosition[i],
-                                 {"m", "l_i, station position, positive forward of the CoG"}));
+        vars.push_back(
+            parameter(station("stationPosition", i), stationPosition + i, d.stationPosition[i],
+                      atStation({"m", "l_i, station position, positive forward of the CoG"}, i)));
     }
     vars.push_back(parameter("driverPosition", driverPosition, d.driverPosition,
                              {"m", "l_d, driver's station, positive forward of the CoG"}));

@@ -36,7 +36,7 @@ inline constexpr ValueReference driverVdv = 210;
 inline constexpr ValueReference sweepFrequency = 211;
 inline constexpr ValueReference liftoffFraction = 212;
 inline constexpr ValueReference stopContactTime = 213;
-inline constexpr ValueReference driverPeakAcceleration = 214;
+inline constexpr ValueReference driverPeakWeightedAcceleration = 214;
 inline constexpr ValueReference stopContacts = 220;  // Integer
 
 // Parameters
