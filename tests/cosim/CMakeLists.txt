@@ -21,6 +21,7 @@ cosim_test_fmu(cosim_test_nodostep mass TEST_FMU_MASS TEST_FMU_OMIT_DOSTEP
 add_executable(cosim_tests
     test_loading.cpp
     test_algorithm.cpp
+    test_sweep.cpp
 )
 target_link_libraries(cosim_tests PRIVATE cosim PkgConfig::COSIM_TEST_LIBZIP GTest::gtest_main)
 add_dependencies(cosim_tests cosim_test_mass cosim_test_coupler cosim_test_nodostep)

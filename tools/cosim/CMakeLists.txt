@@ -13,8 +13,28 @@ add_library(cosim STATIC
     src/ssd.cpp
     src/thread_pool.cpp
     src/system.cpp
+    src/run.cpp
+    src/report.cpp
 )
 target_include_directories(cosim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(cosim
     PUBLIC fmi2_api fmt::fmt Threads::Threads ${CMAKE_DL_LIBS}
     PRIVATE PkgConfig::LIBZIP LibXml2::LibXml2)
+find_package(CLI11 CONFIG REQUIRED)
+target_sources(cosim PRIVATE src/cli.cpp)
+target_link_libraries(cosim PRIVATE CLI11::CLI11)
+target_compile_definitions(cosim PRIVATE
+    HSU_COSIM_RIDE_SSD="${CMAKE_CURRENT_SOURCE_DIR}/ride.ssd"
+    HSU_COSIM_FMU_DIR="${HSU_FMU_DIR}"
+    HSU_COSIM_PYTHON="${HSU_PYTHON}"
+    HSU_COSIM_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/../plots/ride_sweep.py")
+
+add_executable(hsu-cosim src/main.cpp)
+target_link_libraries(hsu-cosim PRIVATE cosim)
+
+# ride.ssd and the plot script next to the binary (the binary looks there first).
+configure_file(ride.ssd ${CMAKE_CURRENT_BINARY_DIR}/ride.ssd COPYONLY)
+configure_file(${CMAKE_CURRENT_SOURCE_DIR}/../plots/ride_sweep.py
+    ${CMAKE_CURRENT_BINARY_DIR}/ride_sweep.py COPYONLY)
+install(TARGETS hsu-cosim RUNTIME DESTINATION bin)
+install(FILES ride.ssd ${CMAKE_CURRENT_SOURCE_DIR}/../plots/ride_sweep.py DESTINATION bin)

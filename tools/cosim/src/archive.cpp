@@ -174,8 +174,7 @@ void extractZip(const fs::path& archive, const fs::path& destination, const Arch
     limits.validate();
     const std::string file = archive.string();
     int code = 0;
-    std::unique_ptr<zip_t, ZipCloser> zip(
-        zip_open(file.c_str(), ZIP_RDONLY | ZIP_CHECKCONS, &code));
+    std::unique_ptr<zip_t, ZipCloser> zip(zip_open(file.c_str(), ZIP_RDONLY, &code));
     if (!zip) {
         throw Error(fmt::format("{}: not a readable zip archive ({})", file, zipOpenError(code)));
     }

@@ -1,0 +1,5 @@
+#include "cosim/cli.hpp"
+
+int main(int argc, char** argv) {
+    return cosim::runCli(argc, argv);
+}
