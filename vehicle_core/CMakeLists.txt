@@ -7,6 +7,7 @@ add_library(vehicle_core STATIC
     src/hull_model.cpp
     src/weighting.cpp
     src/ride_metrics.cpp
+    src/static_equilibrium.cpp
 )
 add_library(vehicle::core ALIAS vehicle_core)
 target_include_directories(vehicle_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

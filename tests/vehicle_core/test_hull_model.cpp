@@ -14,6 +14,7 @@
 #include <Eigen/Dense>
 
 #include "vehicle/hull_model.hpp"
+#include "vehicle/static_equilibrium.hpp"
 #include "vehicle/terrain.hpp"
 
 namespace {
@@ -366,6 +367,51 @@ TEST(VehicleCoreHull, StopContactCounterCountsEntries) {
     EXPECT_TRUE(c.outside(5));
     c.reset();
     EXPECT_EQ(c.contacts(), 0);
+}
+
+}  // namespace
+
+// ---- static equilibrium from a force law --------------------------------------------------------
+
+namespace {
+
+TEST(VehicleCoreStaticEquilibrium, LinearLawHasTheClosedFormRoot) {
+    const VehicleParameters p;
+    // fs(δ) = F0 + k·δ  →  δ_s = (ms·g/6 − F0)/k
+    const double f0 = 20.1e3, k = 80e3;
+    const double delta = vehicle::staticWheelTravel([&](double d) { return f0 + k * d; }, p);
+    EXPECT_NEAR(delta, (21000.0 * 9.81 / 6.0 - f0) / k, 1e-10);
+}
+
+TEST(VehicleCoreStaticEquilibrium, HardeningLawRootAndStartsAtRest) {
+    VehicleParameters p;
+    // fs(δ) = a·δ³ + b: δ_s = ((ms·g/6 − b)/a)^(1/3)
+    const double a = 2.0e6, b = 20e3;
+    p.staticWheelTravel =
+        vehicle::staticWheelTravel([&](double d) { return a * d * d * d + b; }, p);
+    EXPECT_NEAR(p.staticWheelTravel, std::cbrt((21000.0 * 9.81 / 6.0 - b) / a), 1e-10);
+    // The hull placed at that travel with the law's forces is at rest.
+    const HullModel hull(p);
+    const auto w = hull.wheelTravel(HullState{});
+    StationArray fs{};
+    for (std::size_t i = 0; i < kStations; ++i) {
+        fs[i] = a * w.travel[i] * w.travel[i] * w.travel[i] + b;
+    }
+    const auto r = hull.evaluate(HullState{}, fs, GroundInput{});
+    EXPECT_NEAR(r.heaveAcceleration, 0.0, 1e-6 * 9.81);
+    EXPECT_NEAR(r.pitchAcceleration, 0.0, 1e-6 * 9.81);
+    for (double acc : r.derivative.wheelRate)
+        EXPECT_NEAR(acc, 0.0, 1e-6 * 9.81);
+}
+
+TEST(VehicleCoreStaticEquilibrium, RefusesALawThatCannotCarryTheLoad) {
+    const VehicleParameters p;
+    try {
+        (void)vehicle::staticWheelTravel([](double d) { return 1000.0 + d; }, p);
+        FAIL() << "accepted a law that never reaches ms·g/6";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("no static point"), std::string::npos) << e.what();
+    }
 }
 
 }  // namespace
