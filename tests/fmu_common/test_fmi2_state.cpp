@@ -181,3 +181,28 @@ TEST(FmuCommonState, TwoInstancesOnTwoThreadsMatchOneAlone) {
     EXPECT_TRUE(t1 == alone);
     EXPECT_TRUE(t2 == alone);
 }
+
+TEST(FmuCommonState, GetFmuStateReusesAGivenStateObject) {
+    Instance i(harness::mass());
+    configure(i);
+    i.initialize();
+    fmi2FMUstate state = nullptr;
+    ASSERT_EQ(i.lib().GetFMUstate(i.c, &state), fmi2OK);
+    const fmi2FMUstate first = state;
+    Trace ignored, afterSecondSave, restored;
+    run(i, 0, 10, ignored);
+    ASSERT_EQ(i.lib().GetFMUstate(i.c, &state), fmi2OK);  // overwrite at t = 0.1
+    EXPECT_EQ(state, first);
+    run(i, 10, 20, afterSecondSave);
+    ASSERT_EQ(i.lib().SetFMUstate(i.c, state), fmi2OK);
+    EXPECT_NEAR(i.real(M::velocity), ignored.v.back(), 0.0);
+    run(i, 10, 20, restored);
+    EXPECT_TRUE(afterSecondSave == restored);
+    ASSERT_EQ(i.lib().FreeFMUstate(i.c, &state), fmi2OK);
+    fmi2FMUstate none = nullptr;
+    EXPECT_EQ(i.lib().FreeFMUstate(i.c, &none), fmi2OK);  // freeing NULL is a no-op
+    int garbage[8] = {};
+    fmi2FMUstate foreign = garbage;
+    EXPECT_EQ(i.lib().SetFMUstate(i.c, foreign), fmi2Error);
+    EXPECT_TRUE(i.sink.contains("not a state of this FMU")) << i.sink.all();
+}

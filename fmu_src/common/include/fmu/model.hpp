@@ -75,8 +75,9 @@ class Values {
 struct ModelEnvironment {
     std::filesystem::path resourceDir;
     std::function<void(LogCategory, const std::string&)> log;  // never null
-    double tolerance =
-        0.0;  // fmi2SetupExperiment tolerance, 0 if not defined (set before initialState)
+    // Always 0 at creation (fmi2SetupExperiment comes later). The instance itself applies the
+    // experiment's tolerance to IntegratorOptions::relativeTolerance, so models need not read it.
+    double tolerance = 0.0;
 };
 
 class Model {
