@@ -13,7 +13,7 @@ function(xcheck_register_oscillator)
         return()
     endif()
     set(cosim_args)
-    if(TARGET hsu-cosim AND HSU_XCHECK_OSCILLATOR_COSIM)
+    if(TARGET hsu-cosim)
         set(cosim_args --cosim $<TARGET_FILE:hsu-cosim>)
     endif()
     add_test(NAME CrosscheckOscillatorMasters

@@ -13,7 +13,8 @@ Checks (exit code 1 on any failure, 77 when libcosimpy or the FMUs are missing):
     halves it (ratio in [1.7, 2.3]); with first-derivative extrapolation it is second order
     (ratio in [3.4, 4.6]) and below 1e-3·x0 at h = 1 ms.
  3. hsu-cosim simulate oscillator.ssd (when --cosim is given) gives the FMPy loop's x(T) with
-    the same coupling to 1e-9·x0.
+    the same coupling and initialisation (3 passes) to 1e-12·x0: the same algorithm on the
+    same FMUs must give the same numbers.
 """
 
 from __future__ import annotations
@@ -43,8 +44,8 @@ def exact_x(t: float) -> float:
 
 def fmpy_x(system, step: float, stop: float, extrapolate: bool) -> float:
     with master_from_ssd(system) as m:
-        m.enter_initialization(0.0, stop, system.parameters)
-        m.propagate(1)
+        m.enter_initialization(0.0, None, system.parameters)
+        m.propagate(3)
         m.exit_initialization(extrapolate)
         m.run(to_ticks(stop, "stop"), to_ticks(step, "step"), extrapolate=extrapolate)
         return m.get_real("body", "x")
@@ -60,16 +61,16 @@ def libcosim_x(ssd: str, fmu_dir: str, step: float, stop: float) -> float:
 def cosim_x(exe: str, ssd: str, fmu_dir: str, step: float, stop: float, extrapolate: bool) -> float:
     with tempfile.TemporaryDirectory(prefix="xcheck-osc-") as tmp:
         out = os.path.join(tmp, "out.csv")
-        cmd = [exe, "simulate", ssd, "--stop-time", repr(stop), "--step", repr(step), "--out", out]
+        cmd = [exe, "simulate", ssd, "--fmu-dir", fmu_dir, "--stop-time", repr(stop), "--step",
+               repr(step), "--out", out, "--output-interval", repr(stop)]
         if not extrapolate:
             cmd.append("--no-extrapolation")
-        env = dict(os.environ, HSU_FMU_PATH=fmu_dir)
-        r = subprocess.run(cmd, capture_output=True, text=True, env=env)
+        r = subprocess.run(cmd, capture_output=True, text=True)
         if r.returncode != 0:
             raise RuntimeError(f"{' '.join(cmd)} failed ({r.returncode}): {r.stderr.strip()}")
         with open(out, newline="") as f:
             rows = list(csv.DictReader(f))
-        return float(rows[-1]["body.x"])
+        return float(rows[-1]["body.x [m]"])
 
 
 def main(argv=None) -> int:
@@ -118,7 +119,7 @@ def main(argv=None) -> int:
         for extrapolate in (False, True):
             a = fmpy_x(system, 1e-3, stop, extrapolate)
             b = cosim_x(args.cosim, ssd, args.fmu_dir, 1e-3, stop, extrapolate)
-            check(abs(a - b) <= 1e-9 * X0,
+            check(abs(a - b) <= 1e-12 * X0,
                   f"hsu-cosim ({'extrapolated' if extrapolate else 'zero-order hold'}): "
                   f"x = {b:.12g}, FMPy x = {a:.12g}")
 

@@ -31,25 +31,55 @@ HSU = [f"hsu{i}" for i in range(1, STATIONS + 1)]
 HULL = "hull"
 
 
-def parse_set(text: str) -> tuple[str, str, str]:
-    """[COMP.]NAME=VALUE; without a component the name is looked up on the hull (as the
-    project's master does for `simulate --set`)."""
+def parse_set(text: str) -> tuple[str | None, str, str]:
+    """COMPONENT.VARIABLE=VALUE, or VARIABLE=VALUE (component None: every component that has
+    the variable, as `hsu-cosim --set` does)."""
     name, eq, value = text.partition("=")
     if not eq or not name:
         raise MasterError(f"--set '{text}': expected [COMPONENT.]VARIABLE=VALUE")
     head, dot, tail = name.partition(".")
-    if dot and "[" not in head:
+    if dot and head in [HULL] + HSU:
         return head, tail, value
-    return HULL, name, value
+    return None, name, value
+
+
+def expand_sets(sets, hsu_fmu: str, hull_fmu: str) -> list[tuple[str, str, str]]:
+    """--set arguments as (component, variable, text); a bare variable goes to every component
+    whose FMU has it."""
+    import fmpy
+
+    has = {
+        path: {v.name for v in fmpy.read_model_description(path).modelVariables}
+        for path in {hsu_fmu, hull_fmu}
+    }
+    out = []
+    for text in sets or []:
+        component, variable, value = parse_set(text)
+        if component is not None:
+            out.append((component, variable, value))
+            continue
+        targets = [c for c in [HULL] + HSU if variable in has[hull_fmu if c == HULL else hsu_fmu]]
+        if not targets:
+            raise MasterError(f"--set {text}: no component has a variable '{variable}'")
+        out += [(c, variable, value) for c in targets]
+    return out
 
 
 def vehicle_assignments(args) -> list[tuple[str, str, str]]:
+    """The .ssd's bindings, then --set, then the sweep variables (the project's master's order:
+    its sweep appends the orifice and velocity after the common --set)."""
     out = list(read_ssd(args.ssd, require_fmus=False).parameters) if args.ssd else []
+    out += expand_sets(args.set, args.hsu, args.hull)
+    out += option_assignments(args)
+    return out
+
+
+def option_assignments(args) -> list[tuple[str, str, str]]:
+    out = []
     if args.orifice_mm is not None:
         out += [(c, "preOrificeDiameter", repr(args.orifice_mm * 1e-3)) for c in HSU]
     if args.ground_velocity is not None:
         out.append((HULL, "groundVelocityAmplitude", repr(args.ground_velocity)))
-    out += [parse_set(s) for s in args.set or []]
     return out
 
 

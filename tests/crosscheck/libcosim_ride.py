@@ -58,18 +58,12 @@ def q(prefix: str, tag: str) -> str:
     return f"{{{NS[prefix]}}}{tag}"
 
 
-def vehicle_assignments(args) -> list[tuple[str, str, str]]:
-    """The vehicle options as assignments (on top of the .ssd's bindings), in the order the
-    project's master applies them."""
-    out = []
-    if args.orifice_mm is not None:
-        for c in HSU_COMPONENTS:
-            out.append((c, "preOrificeDiameter", repr(args.orifice_mm * 1e-3)))
-    if args.ground_velocity is not None:
-        out.append((HULL, "groundVelocityAmplitude", repr(args.ground_velocity)))
-    for s in args.set or []:
-        out.append(fmpy_vehicle.parse_set(s))
-    return out
+def vehicle_assignments(args, fmus: dict) -> list[tuple[str, str, str]]:
+    """The vehicle options as assignments on top of the .ssd's bindings, in the project's
+    master's order (--set, then the sweep variables)."""
+    return fmpy_vehicle.expand_sets(args.set, fmus[HSU_COMPONENTS[0]], fmus[HULL]) + (
+        fmpy_vehicle.option_assignments(args)
+    )
 
 
 def vehicle_static_setup(args, fmus: dict) -> tuple[float, float]:
@@ -237,7 +231,7 @@ def run(args, assignments=None, reads=None) -> dict:
         result = {"master": "libcosim (libcosimpy)", "step_s": args.step}
         stop_time = args.stop_time
         if assignments is None:
-            assignments = vehicle_assignments(args)
+            assignments = vehicle_assignments(args, resolve_fmus(args))
             if not args.no_static:
                 t0 = time.perf_counter()
                 delta_s, stop_time = vehicle_static_setup(args, resolve_fmus(args))
