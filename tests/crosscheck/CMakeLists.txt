@@ -19,6 +19,25 @@ function(xcheck_register_oscillator)
     add_test(NAME CrosscheckOscillatorMasters
         COMMAND ${HSU_PYTHON} ${XCHECK_DIR}/check_oscillator.py --fmu-dir ${HSU_FMU_DIR}
             ${cosim_args})
-    set_tests_properties(CrosscheckOscillatorMasters PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+    set_tests_properties(CrosscheckOscillatorMasters PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120
+        LABELS "crosscheck;python")
 endfunction()
 cmake_language(DEFER DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/.. CALL xcheck_register_oscillator)
+
+# hsu-cosim simulate on ride.ssd against the FMPy loop and against libcosim: a short run
+# (2 s, the sweep compressed into it) at the default 1 ms step; agreement within 1 % (the
+# issue's figure) and, between masters running the same algorithm, within 1e-6.
+if(TARGET hsu-cosim AND TARGET hsu_fmu AND TARGET hull_fmu)
+    set(xcheck_vehicle_args
+        --cosim $<TARGET_FILE:hsu-cosim>
+        --ssd ${PROJECT_SOURCE_DIR}/tools/cosim/ride.ssd
+        --fmu-dir ${HSU_FMU_DIR}
+        --step 0.001 --stop-time 2 --set hull.sweepDuration=2)
+    add_test(NAME CrosscheckVehicleFmpy
+        COMMAND ${HSU_PYTHON} ${XCHECK_DIR}/check_vehicle.py ${xcheck_vehicle_args} --check fmpy)
+    add_test(NAME CrosscheckVehicleLibcosim
+        COMMAND ${HSU_PYTHON} ${XCHECK_DIR}/check_vehicle.py ${xcheck_vehicle_args}
+            --check libcosim)
+    set_tests_properties(CrosscheckVehicleFmpy CrosscheckVehicleLibcosim PROPERTIES
+        SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS "crosscheck;python")
+endif()

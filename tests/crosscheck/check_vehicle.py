@@ -2,12 +2,15 @@
 """Cross-checks of the project's master on the vehicle (tools/cosim/ride.ssd: six hsu.fmu and one
 hull.fmu): the final driverWeightedRms of `hsu-cosim simulate` against
   1. the FMPy loop of fmpy_vehicle.py (same FMUs, same step, same coupling order, same
-     initialisation), within --tolerance (default 1 %);
-  2. libcosim running the same .ssd through libcosimpy (libcosim_ride.py), same step, within
-     --tolerance.
-Prints one JSON line per master (with wall times and the ratios to hsu-cosim), then ok/FAIL
-lines. Exit code 1 on a failed check, 77 (ctest SKIP) when libcosimpy is missing and only the
-libcosim check was asked for.
+     initialisation, input extrapolation as hsu-cosim's default): within --tolerance (1 %, the
+     issue's figure) and, since it is the same algorithm, within --same-algorithm-tolerance
+     (1e-6); its static wheel travel (same secant iteration) to 1e-12 m;
+  2. libcosim running the same .ssd through libcosimpy (libcosim_ride.py), same step: within
+     --tolerance of hsu-cosim's default run, and within --same-algorithm-tolerance of
+     `hsu-cosim --no-extrapolation` (libcosim holds its inputs over a step).
+Prints one JSON line per run (with wall times), then ok/FAIL lines with the wall-time ratios to
+hsu-cosim. Exit code 1 on a failed check, 77 (ctest SKIP) when libcosimpy is missing and only
+the libcosim check was asked for (with --check both, the FMPy check still counts).
 """
 
 from __future__ import annotations
@@ -28,7 +31,7 @@ import libcosim_ride  # noqa: E402
 SKIP = 77
 
 
-def cosim_run(args) -> dict:
+def cosim_run(args, extrapolate: bool = True) -> dict:
     """hsu-cosim simulate SSD with the options of `args`; the weighted rms and the wall time from
     the metadata JSON it writes next to its CSV."""
     with tempfile.TemporaryDirectory(prefix="xcheck-veh-") as tmp:
@@ -39,6 +42,10 @@ def cosim_run(args) -> dict:
             cmd += ["--stop-time", repr(args.stop_time)]
         for s in cosim_sets(args):
             cmd += ["--set", s]
+        if not extrapolate:
+            cmd.append("--no-extrapolation")
+        if args.coupling != "jacobi":
+            cmd += ["--coupling", args.coupling]
         start = time.perf_counter()
         r = subprocess.run(cmd, capture_output=True, text=True)
         process_wall = time.perf_counter() - start
@@ -73,6 +80,10 @@ def main(argv=None) -> int:
     p.add_argument("--fmu-dir", required=True, help="folder with hsu.fmu and hull.fmu")
     fmpy_vehicle.add_vehicle_options(p)
     p.add_argument("--tolerance", type=float, default=0.01, help="relative, default 0.01")
+    p.add_argument("--same-algorithm-tolerance", type=float, default=1e-6,
+                   help="relative, between masters running the same algorithm (default 1e-6)")
+    p.add_argument("--coupling", choices=["jacobi", "gauss-seidel"], default="jacobi",
+                   help="for hsu-cosim and the FMPy loop (libcosim is always Jacobi)")
     p.add_argument("--check", choices=["fmpy", "libcosim", "both"], default="both")
     args = p.parse_args(argv)
     args.hsu = os.path.join(args.fmu_dir, "hsu.fmu")
@@ -84,23 +95,34 @@ def main(argv=None) -> int:
 
     failures = []
 
-    def compare(name: str, ours: float, theirs: float) -> None:
-        rel = abs(theirs - ours) / abs(ours) if ours != 0 else float("inf")
-        ok = rel <= args.tolerance
-        print(f"{'ok  ' if ok else 'FAIL'} {name}: driverWeightedRms {theirs:.6g} vs hsu-cosim "
-              f"{ours:.6g} m/s2 (relative difference {rel:.2e}, limit {args.tolerance:g})")
+    def compare(name: str, ours: dict, theirs: dict, limit: float) -> None:
+        a, b = ours["driverWeightedRms"], theirs["driverWeightedRms"]
+        rel = abs(b - a) / abs(a) if a != 0 else float("inf")
+        ok = rel <= limit
+        print(f"{'ok  ' if ok else 'FAIL'} {name}: driverWeightedRms {b:.10g} vs hsu-cosim "
+              f"{a:.10g} m/s2, relative difference {rel:.2e} (limit {limit:g}); wall time "
+              f"{theirs['wall_time_s']:.2f} s vs {ours['wall_time_s']:.2f} s "
+              f"(ratio {theirs['wall_time_s'] / ours['wall_time_s']:.2f})")
         if not ok:
             failures.append(name)
 
-    ours = cosim_run(args)
+    ours = cosim_run(args, extrapolate=True)
     print(json.dumps(ours))
     if args.check in ("fmpy", "both"):
-        v = argparse.Namespace(**vars(args), coupling="jacobi", order=None, no_extrapolation=False,
-                               init_passes=3, no_static=False)
+        v = argparse.Namespace(**vars(args), order=None, no_extrapolation=False, init_passes=3,
+                               no_static=False)
         r = fmpy_vehicle.run(v)
-        r["wall_time_ratio_to_hsu_cosim"] = r["wall_time_s"] / ours["wall_time_s"]
         print(json.dumps(r))
-        compare("FMPy loop", ours["driverWeightedRms"], r["driverWeightedRms"])
+        if ours.get("static_wheel_travel_m") is not None:
+            d = abs(r["static_wheel_travel_m"] - ours["static_wheel_travel_m"])
+            ok = d <= 1e-12
+            print(f"{'ok  ' if ok else 'FAIL'} static wheel travel: FMPy {r['static_wheel_travel_m']!r} m, "
+                  f"hsu-cosim {ours['static_wheel_travel_m']!r} m")
+            if not ok:
+                failures.append("static wheel travel")
+        compare(f"FMPy loop ({args.coupling}, extrapolated)", ours, r, args.tolerance)
+        # the same algorithm on the same FMUs: nothing but rounding may differ
+        compare("FMPy loop, same-algorithm bound", ours, r, args.same_algorithm_tolerance)
     if args.check in ("libcosim", "both"):
         try:
             import libcosimpy  # noqa: F401
@@ -109,9 +131,13 @@ def main(argv=None) -> int:
             return SKIP if args.check == "libcosim" else (1 if failures else 0)
         v = argparse.Namespace(**vars(args), keep=False, no_static=False)
         r = libcosim_ride.run(v)
-        r["wall_time_ratio_to_hsu_cosim"] = r["wall_time_s"] / ours["wall_time_s"]
         print(json.dumps(r))
-        compare("libcosim", ours["driverWeightedRms"], r["driverWeightedRms"])
+        # libcosim holds inputs over a step; hsu-cosim extrapolates them by default
+        compare("libcosim vs hsu-cosim (extrapolated)", ours, r, args.tolerance)
+        held = cosim_run(args, extrapolate=False)
+        print(json.dumps(held))
+        compare("libcosim vs hsu-cosim --no-extrapolation, same-algorithm bound", held, r,
+                args.same_algorithm_tolerance)
     if failures:
         print(f"{len(failures)} check(s) failed")
         return 1

@@ -114,6 +114,7 @@ class Master:
         self.link_previous: list[float] = []
         self.link_slope: list[float] = []
         self.now_ticks = 0
+        self.running = False  # after fmi2ExitInitializationMode: fmi2Terminate is allowed
 
     # ---- set-up ----
 
@@ -217,6 +218,7 @@ class Master:
     def exit_initialization(self, extrapolate: bool) -> None:
         for c in self.components:
             c.slave.exitInitializationMode()
+        self.running = True
         for i in range(len(self.components)):
             self._read_outputs(i, self.link_value, with_derivatives=extrapolate)
 
@@ -316,10 +318,11 @@ class Master:
 
     def close(self) -> None:
         for c in self.components:
-            try:
-                c.slave.terminate()
-            except Exception:
-                pass  # tearing down: the first error has been reported already
+            if self.running:
+                try:
+                    c.slave.terminate()
+                except Exception:
+                    pass  # tearing down: the first error has been reported already
             try:
                 c.slave.freeInstance()
             except Exception:

@@ -139,13 +139,13 @@ def stop_time_of(master: Master, args) -> float:
     return master.get_real(HULL, "sweepDuration")
 
 
-def initialise(master: Master, args) -> tuple[float, float]:
+def initialise(master: Master, args) -> tuple[float, float | None]:
     """The project's master's initialisation: fmi2SetupExperiment (start 0, no stop time), the
     .ssd bindings then the options, fmi2EnterInitializationMode, static equilibrium, three
     output-to-input passes, fmi2ExitInitializationMode. Returns (stop time, δ_s)."""
     master.enter_initialization(0.0, None, vehicle_assignments(args))
     stop = stop_time_of(master, args)
-    delta_s = solve_static_equilibrium(master, args.gravity) if not args.no_static else float("nan")
+    delta_s = None if args.no_static else solve_static_equilibrium(master, args.gravity)
     master.propagate(args.init_passes)
     master.exit_initialization(not args.no_extrapolation)
     return stop, delta_s
