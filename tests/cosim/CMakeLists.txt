@@ -22,11 +22,15 @@ add_executable(cosim_tests
     test_loading.cpp
     test_algorithm.cpp
     test_sweep.cpp
+    test_vehicle.cpp
 )
 target_link_libraries(cosim_tests PRIVATE cosim PkgConfig::COSIM_TEST_LIBZIP GTest::gtest_main)
 add_dependencies(cosim_tests cosim_test_mass cosim_test_coupler cosim_test_nodostep)
 target_compile_definitions(cosim_tests PRIVATE
     COSIM_TEST_MASS_SO="$<TARGET_FILE:cosim_test_mass>"
     COSIM_TEST_COUPLER_SO="$<TARGET_FILE:cosim_test_coupler>"
-    COSIM_TEST_NODOSTEP_SO="$<TARGET_FILE:cosim_test_nodostep>")
+    COSIM_TEST_NODOSTEP_SO="$<TARGET_FILE:cosim_test_nodostep>"
+    COSIM_TEST_FMU_DIR="${HSU_FMU_DIR}"
+    COSIM_TEST_RIDE_SSD="${PROJECT_SOURCE_DIR}/tools/cosim/ride.ssd"
+    COSIM_TEST_PYTHON="${HSU_PYTHON}")
 gtest_discover_tests(cosim_tests DISCOVERY_TIMEOUT 60)

@@ -204,9 +204,10 @@ void Instance::logger(fmi2ComponentEnvironment env, fmi2String instanceName, fmi
 }
 
 Instance::Instance(std::shared_ptr<const Fmu> fmu, std::string name, std::shared_ptr<LogSink> sink,
-                   bool debugLogging)
+                   bool debugLogging, std::string label)
     : fmu_(std::move(fmu)),
       name_(std::move(name)),
+      label_(label.empty() ? name_ : std::move(label)),
       resourceUri_(fmu_->resourceUri()),
       env_{name_, std::move(sink), {}},
       callbacks_{&Instance::logger, std::calloc, std::free, nullptr, &env_} {
@@ -216,7 +217,7 @@ Instance::Instance(std::shared_ptr<const Fmu> fmu, std::string name, std::shared
                                          debugLogging ? fmi2True : fmi2False);
     if (component_ == nullptr) {
         throw Error(fmt::format("{}: fmi2Instantiate of instance '{}' failed (guid {}): {}",
-                                fmu_->file().string(), name_, md.guid,
+                                fmu_->file().string(), label_, md.guid,
                                 env_.lastMessage.empty() ? "no message logged" : env_.lastMessage));
     }
 }
@@ -241,9 +242,9 @@ void Instance::check(fmi2Status status, const char* function) {
     const std::string reason = fmt::format("{} returned {}{}{}", function, toString(status),
                                            env_.lastMessage.empty() ? "" : ": ", env_.lastMessage);
     if (std::strcmp(function, "fmi2DoStep") == 0) {
-        throw StepError(name_, time_s_, reason);
+        throw StepError(label_, time_s_, reason);
     }
-    throw Error(fmt::format("instance '{}' ({}) at t = {} s: {}", name_,
+    throw Error(fmt::format("instance '{}' ({}) at t = {} s: {}", label_,
                             fmu_->file().filename().string(), time_s_, reason));
 }
 
@@ -365,12 +366,12 @@ void Instance::setReal(fmi2ValueReference vr, double value) {
 void Instance::setFromText(std::string_view variable, std::string_view value) {
     const ScalarVariable* v = description().find(variable);
     if (v == nullptr) {
-        throw Error(fmt::format("instance '{}' ({}): no variable '{}'", name_,
+        throw Error(fmt::format("instance '{}' ({}): no variable '{}'", label_,
                                 fmu_->file().filename().string(), variable));
     }
     const fmi2ValueReference vr = v->valueReference;
     auto bad = [&](const char* what) {
-        return Error(fmt::format("instance '{}': variable '{}': \"{}\" is not {}", name_, variable,
+        return Error(fmt::format("instance '{}': variable '{}': \"{}\" is not {}", label_, variable,
                                  value, what));
     };
     switch (v->type) {
@@ -430,7 +431,7 @@ double Instance::getAsDouble(const ScalarVariable& v) {
             break;
     }
     throw Error(
-        fmt::format("instance '{}': variable '{}' is a String, not a number", name_, v.name));
+        fmt::format("instance '{}': variable '{}' is a String, not a number", label_, v.name));
 }
 
 }  // namespace cosim

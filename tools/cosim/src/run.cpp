@@ -78,6 +78,9 @@ double solveStaticEquilibrium(System& system, const VehicleLayout& layout, doubl
     const auto& hmd = hull.description();
     const double sprungMass_kg = hull.getReal(
         hmd.require("sprungMass", VarType::Real, {Causality::parameter}, "kg").valueReference);
+    if (const ScalarVariable* g = hmd.find("gravity"); g && g->type == VarType::Real) {
+        gravity_m_s2 = hull.getReal(g->valueReference);  // the hull's own g, if it has one
+    }
     const double target_N = sprungMass_kg * gravity_m_s2 / static_cast<double>(layout.hsus.size());
     const fmi2ValueReference hullStatic =
         hmd.require("staticWheelTravel", VarType::Real, {Causality::parameter}, "m").valueReference;
@@ -316,6 +319,13 @@ RunMetrics Runner::run(const std::vector<Assignment>& assignments, const RunSett
         }
         if (const auto* v = md.find("driverVdv")) {
             metrics.vdv_m_s1_75 = hull.getReal(v->valueReference);
+        }
+        // The hull's own counts, at its solver's resolution, replace the sampled ones.
+        if (const auto* v = md.find("liftoffFraction"); v && v->causality == Causality::output) {
+            metrics.liftoffFraction = hull.getAsDouble(*v);
+        }
+        if (const auto* v = md.find("stopContacts"); v && v->causality == Causality::output) {
+            metrics.stopContacts = std::lround(hull.getAsDouble(*v));
         }
     }
     s.terminate();

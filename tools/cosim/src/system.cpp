@@ -82,7 +82,8 @@ System::System(const SystemStructure& structure, FmuCache& cache, std::shared_pt
         c.name = def.name;
         c.definition = &def;
         auto fmu = cache.get(def.resolvedSource);
-        c.instance = std::make_unique<Instance>(std::move(fmu), def.name + nameSuffix, sink);
+        c.instance = std::make_unique<Instance>(std::move(fmu), def.name + nameSuffix, sink, false,
+                                                def.name);
         components_.push_back(std::move(c));
     }
     resolveConnections();

@@ -110,13 +110,17 @@ class Fmu {
 /// the function, the time and the last message the FMU logged.
 class Instance {
   public:
+    /// `name` is the instance name given to the FMU (and its log lines); `label`, when not
+    /// empty, names the instance in error messages instead (a sweep worker's instances have
+    /// unique names, but errors should name the component).
     Instance(std::shared_ptr<const Fmu> fmu, std::string name, std::shared_ptr<LogSink> sink,
-             bool debugLogging = false);
+             bool debugLogging = false, std::string label = {});
     ~Instance();
     Instance(const Instance&) = delete;
     Instance& operator=(const Instance&) = delete;
 
     const std::string& name() const { return name_; }
+    const std::string& label() const { return label_; }
     const Fmu& fmu() const { return *fmu_; }
     const ModelDescription& description() const { return fmu_->description(); }
 
@@ -170,6 +174,7 @@ class Instance {
 
     std::shared_ptr<const Fmu> fmu_;
     std::string name_;
+    std::string label_;
     std::string resourceUri_;
     Env env_;
     fmi2CallbackFunctions callbacks_;
