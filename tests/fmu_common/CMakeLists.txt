@@ -21,6 +21,10 @@ target_compile_definitions(fmu_common_api_tests PRIVATE
     HSU_TEST_MASS_DIR="$<TARGET_PROPERTY:fmu_test_mass,FMU_DIR>"
     HSU_TEST_SPRING_DIR="$<TARGET_PROPERTY:fmu_test_spring,FMU_DIR>")
 add_dependencies(fmu_common_api_tests fmu_test_mass_fmu fmu_test_spring_fmu)
+if(HSU_SANITIZE)
+    # the sanitizer runtimes are shared libraries the FMUs then depend on
+    target_compile_definitions(fmu_common_api_tests PRIVATE HSU_SANITIZE_BUILD=1)
+endif()
 find_package(Threads REQUIRED)
 target_link_libraries(fmu_common_api_tests PRIVATE Threads::Threads)
 gtest_discover_tests(fmu_common_api_tests DISCOVERY_TIMEOUT 30)

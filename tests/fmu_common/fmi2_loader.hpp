@@ -19,7 +19,8 @@ namespace fmi2test {
 
 #define FMI2TEST_FUNCTIONS(X)                                                                 \
     X(GetTypesPlatform)                                                                       \
-    X(GetVersion) X(SetDebugLogging) X(Instantiate) X(FreeInstance) X(SetupExperiment)        \
+    X(GetVersion)                                                                             \
+    X(SetDebugLogging) X(Instantiate) X(FreeInstance) X(SetupExperiment)                      \
         X(EnterInitializationMode) X(ExitInitializationMode) X(Terminate) X(Reset) X(GetReal) \
             X(GetInteger) X(GetBoolean) X(GetString) X(SetReal) X(SetInteger) X(SetBoolean)   \
                 X(SetString) X(GetFMUstate) X(SetFMUstate) X(FreeFMUstate)                    \

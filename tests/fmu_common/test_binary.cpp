@@ -40,6 +40,14 @@ void checkBinary(const std::string& so) {
                              line.find("linux-vdso") != std::string::npos ||
                              line.find("libpthread") != std::string::npos ||
                              line.find("libdl.so") != std::string::npos;
+#ifdef HSU_SANITIZE_BUILD
+        const bool sanitizer = line.find("libasan") != std::string::npos ||
+                               line.find("libubsan") != std::string::npos ||
+                               line.find("libstdc++") != std::string::npos ||
+                               line.find("libgcc_s") != std::string::npos;
+        if (sanitizer)
+            continue;
+#endif
         EXPECT_TRUE(cFamily) << "dependency outside the C library family: " << line;
     }
 }

@@ -439,3 +439,14 @@ TEST(FmuCommonApi, NothingIsPrintedToStderrOrStdout) {
     EXPECT_EQ(std::ftell(capture), 0L);
     std::fclose(capture);
 }
+
+TEST(FmuCommonApi, DiscardReasonReachesTheLoggerWithLoggingOff) {
+    Instance i(harness::mass(), "discard", /*loggingOn=*/false);
+    i.setReal(M::failAfterTime, 0.0);
+    i.initialize();
+    ASSERT_EQ(i.step(0.0, 0.1), fmi2Discard);
+    ASSERT_FALSE(i.sink.statuses.empty());
+    EXPECT_EQ(i.sink.statuses.back(), fmi2Discard);
+    EXPECT_EQ(i.sink.categories.back(), "logStatusDiscard");
+    EXPECT_TRUE(i.sink.contains("refusing to evaluate after failAfterTime")) << i.sink.all();
+}

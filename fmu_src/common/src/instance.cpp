@@ -51,7 +51,7 @@ void Logger::log(fmi2Status status, LogCategory category, const std::string& mes
     if (!callback_)
         return;
     const auto index = static_cast<std::size_t>(category);
-    if (status < fmi2Error && !enabled_[index])
+    if (status < fmi2Discard && !enabled_[index])  // failures are always reported
         return;
     // The callback takes a printf format: escape '%'.
     std::string escaped;

@@ -124,7 +124,7 @@ std::string logCategoriesXml() {
     static const char* const descriptions[] = {
         "events of the simulation (initialization, solver restarts)",
         "messages with status fmi2Warning",
-        "messages with status fmi2Discard (a step the importer may retry)",
+        "messages with status fmi2Discard (a step the importer may retry; always sent)",
         "messages with status fmi2Error (always sent)",
         "messages with status fmi2Fatal (always sent)",
         "debugging detail",

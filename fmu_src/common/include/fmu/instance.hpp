@@ -31,8 +31,9 @@ enum StateBit : unsigned {
 };
 const char* stateName(unsigned state);
 
-// Sends messages to the importer's callback; safe without a callback. Errors and fatal errors
-// always reach the callback; other messages only when debug logging is on for their category.
+// Sends messages to the importer's callback; safe without a callback. Failures (fmi2Discard,
+// fmi2Error, fmi2Fatal) always reach the callback; other messages only when debug logging is on
+// for their category.
 class Logger {
   public:
     Logger(std::string instanceName, const fmi2CallbackFunctions* functions, bool loggingOn);
