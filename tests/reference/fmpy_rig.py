@@ -106,7 +106,10 @@ def main(argv=None) -> int:
         print(f"fmpy_rig: {args.fmu}: not a co-simulation FMU", file=sys.stderr)
         return 2
     outputs = [n for n, _ in COMPARED] + [n for n in ("pistonStroke",) if n in names]
-    derivatives = bool(md.coSimulation.canInterpolateInputs)
+    # FMPy 0.3.32 cannot set input derivatives unless there are exactly 9 of them (its Input class
+    # allocates a fixed array of 9: 'Can only assign sequence of same size'), so the inputs are
+    # sampled and held; the HSU FMU then advances the stroke within a step with strokeRate.
+    derivatives = False
     try:
         res = simulate_fmu(str(args.fmu), fmi_type="CoSimulation", start_time=0.0, stop_time=t_end,
                            output_interval=STEP_S,

@@ -1,0 +1,311 @@
+// The HSU FMU: hsu::HsuModel behind the fmu_common hooks. Continuous states: the transferred oil
+// mass M [kg] (the unit's only dynamic state) and the dissipated energy E [J] (its quadrature).
+#include <array>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "fmu/error.hpp"
+#include "fmu/model.hpp"
+#include "hsu/model.hpp"
+#include "hsu/parameters.hpp"
+#include "hsu/table.hpp"
+#include "hsu/tables.hpp"
+#include "hsu_variables.hpp"
+
+namespace {
+
+using namespace hsu_fmu;
+
+// Which parameters shape each shipped table (physics.md Eqs. 15, 17'-19, 20-27). The tables in
+// resources/ are generated at build time with the defaults of hsu::HsuParameters.
+constexpr std::array<std::string_view, 7> kFloatingPistonShape = {
+    "chargePressure",         "oilDensity", "bulkModulus", "gasGamma",
+    "floatingPistonDiameter", "oilLength2", "gasLength"};
+constexpr std::array<std::string_view, 11> kValveShape = {"oilDensity",
+                                                          "dischargeCoefficient",
+                                                          "seatDischargeCoefficient",
+                                                          "preOrificeDiameter",
+                                                          "valveSeatDiameter",
+                                                          "valveCrackPressure",
+                                                          "valveSpringRate",
+                                                          "valveFirstStageLift",
+                                                          "valveSecondStagePressure",
+                                                          "valveSecondStageSpringRate",
+                                                          "valveMaxLift"};
+constexpr std::array<std::string_view, 5> kKinematicsShape = {
+    "armLength", "crankLength", "armAngleRebound", "armRotationMax", "crankAxisAngle"};
+
+double field(const hsu::HsuParameters& p, std::string_view name) {
+    return p.*(hsu::findParameterField(name)->member);
+}
+
+// The first shaping parameter that differs from the shipped table's, or empty.
+template <std::size_t N>
+std::string_view changedField(const hsu::HsuParameters& p,
+                              const std::array<std::string_view, N>& shape) {
+    const hsu::HsuParameters shipped;
+    for (auto name : shape) {
+        if (field(p, name) != field(shipped, name))
+            return name;
+    }
+    return {};
+}
+
+bool sameParameters(const hsu::HsuParameters& a, const hsu::HsuParameters& b) {
+    for (const auto& f : hsu::parameterFields()) {
+        if (a.*(f.member) != b.*(f.member))
+            return false;
+    }
+    return true;
+}
+
+std::string readText(const std::filesystem::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in)
+        throw fmu::Error("cannot read '" + path.string() + "'");
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+class HsuFmuModel final : public fmu::Model {
+  public:
+    explicit HsuFmuModel(const fmu::ModelEnvironment& env) : env_(env) { loadShippedTables(); }
+
+    std::size_t stateCount() const override { return 2; }
+
+    void configure(const fmu::Values& v) override {
+        hsu::HsuParameters p;
+        const auto fields = hsu::parameterFields();
+        for (std::size_t i = 0; i < fields.size(); ++i)
+            p.*(fields[i].member) = v.real(physicsParameter(i));
+        const bool rig = v.boolean(kRigMode);
+        const bool useTables = v.boolean(kUseLookupTables);
+        const std::string& characteristic = v.string(kValveCharacteristic);
+        if (model_ && rig == rigMode_ && useTables == useTables_ &&
+            characteristic == characteristic_ && sameParameters(p, model_->parameters()))
+            return;  // nothing changed: keep the model and its tables
+
+        try {
+            p.validate();
+        } catch (const hsu::ParameterError& e) {
+            throw fmu::Error("parameter '" + e.field() + "' refused: " + e.what());
+        }
+
+        hsu::HsuModelOptions options;
+        hsu::HsuTables tables;
+        if (useTables) {
+            options.floatingPiston = options.valve = options.kinematics = hsu::Relation::table;
+            tables.floatingPiston = shippedOrRebuilt(p, kFloatingPistonShape,
+                                                     shipped_.floatingPiston, "floating-piston");
+            tables.valveResistance =
+                shippedOrRebuilt(p, kValveShape, shipped_.valveResistance, "valve-resistance");
+            const bool kinematicsShipped = !changedFieldLogged(p, kKinematicsShape, "kinematic");
+            if (kinematicsShipped) {
+                tables.stroke = shipped_.stroke;
+                tables.leverRatio = shipped_.leverRatio;
+            }
+        }
+        if (!characteristic.empty())
+            tables.valveCharacteristic = valveCharacteristic(characteristic, p.oilDensity);
+
+        try {
+            model_.emplace(p, options, std::move(tables));
+        } catch (const hsu::ParameterError& e) {
+            throw fmu::Error("parameter '" + e.field() + "' refused: " + e.what());
+        } catch (const std::exception& e) {
+            throw fmu::Error(std::string("cannot build the HSU model: ") + e.what());
+        }
+        rigMode_ = rig;
+        useTables_ = useTables;
+        characteristic_ = characteristic;
+    }
+
+    fmu::IntegratorOptions integratorOptions(const fmu::Values&) const override {
+        fmu::IntegratorOptions o;
+        o.relativeTolerance = 1e-6;  // fmi2SetupExperiment's tolerance overrides it
+        o.absoluteTolerance = 1e-9;  // kg on M (static M is of order 0.05-0.8 kg); E is rtol-bound
+        o.maxSteps = 50000;
+        return o;
+    }
+
+    void initialState(const fmu::Values& v, double, std::span<double> x) override {
+        // Static point of the initial drive: P1 = P2 (physics.md §2, "initial M0").
+        const double stroke = rigMode_ ? v.real(kStroke) : model_->arm(v.real(kWheelTravel)).stroke;
+        try {
+            x[0] = model_->staticTransferredMass(stroke);
+        } catch (const std::exception& e) {
+            throw fmu::Error(std::string("no static point for the initial ") +
+                             (rigMode_ ? "stroke" : "wheelTravel") + ": " + e.what());
+        }
+        x[1] = 0.0;
+    }
+
+    void derivatives(const fmu::Values& v, double t, std::span<const double> x,
+                     std::span<double> dxdt) override {
+        const hsu::HsuOutputs o = evaluate(v, t, x[0], /*recoverable=*/true);
+        dxdt[0] = o.massFlow;         // dM/dt, kg/s
+        dxdt[1] = o.dissipatedPower;  // dE/dt, W
+    }
+
+    bool hasJacobian() const override { return true; }
+    void jacobian(const fmu::Values& v, double t, std::span<const double> x,
+                  std::span<const double>, fmu::JacobianRef& J) override {
+        // d(dM/dt)/dM from the core; E is a quadrature (its row does not feed back into M).
+        J.set(0, 0, evaluate(v, t, x[0], true).massFlowPerMass);
+    }
+
+    void outputs(fmu::Values& v, double t, std::span<const double> x) override {
+        const hsu::HsuOutputs o = evaluate(v, t, x[0], /*recoverable=*/false);
+        v.setReal(kWheelForce, o.wheelForce);
+        v.setReal(kStrutForce, o.strutForce);
+        v.setReal(kPistonStroke, o.stroke);
+        v.setReal(kPistonVelocity, o.strokeRate);
+        v.setReal(kP1, o.p1);
+        v.setReal(kP2, o.p2);
+        v.setReal(kP3, o.p3);
+        v.setReal(kDeltaP, o.deltaP);
+        v.setReal(kMassFlow, o.massFlow);
+        v.setReal(kFloatingPistonPosition, o.floatingPistonPosition);
+        v.setReal(kValveLift, o.valveLift);
+        v.setBoolean(kCavitating, o.cavitating);
+        v.setReal(kDissipatedEnergy, x[1]);
+        v.setReal(kTransferredMass, x[0]);
+        v.setReal(kLeverRatio, o.leverRatio);
+        v.setReal(kStopForce, o.stopForce);
+        v.setBoolean(kBeyondStop, o.stopForce != 0.0);
+    }
+
+    // d(wheelForce)/dt along the motion: a central difference in time of the force, with the
+    // inputs on the same within-step motion as the derivatives and M moved by its flow.
+    double outputDerivative(const fmu::Values& v, double t, std::span<const double> x,
+                            ValueReference vr) override {
+        if (vr != kWheelForce)
+            throw fmu::Error("no output derivative for value reference " + std::to_string(vr));
+        const double M = x[0];
+        const double mdot = evaluate(v, t, M, false).massFlow;
+        const double dt = 1e-7;
+        const double Fp = evaluate(v, t + dt, M + mdot * dt, false).wheelForce;
+        const double Fm = evaluate(v, t - dt, M - mdot * dt, false).wheelForce;
+        return (Fp - Fm) / (2 * dt);
+    }
+
+  private:
+    // A position input within the step: the importer's extrapolation when it set a derivative
+    // (fmi2SetRealInputDerivatives), else the position advanced with its rate input, so that a
+    // sample-and-hold importer (no input derivatives) still drives the unit smoothly: with the
+    // hydraulic time constant of ~0.1 ms, a stroke held still for a 1 ms step would let P1
+    // relax to P2 inside every step.
+    static double drive(const fmu::Values& v, double t, ValueReference position,
+                        ValueReference rate) {
+        const fmu::Values::Slot& s = v.slot(v.indexOf(*v.find(position)));
+        const double slope = s.realDerivative != 0.0 ? s.realDerivative : inputAt(v, t, rate);
+        return s.real + slope * (t - s.realTime);
+    }
+    // An input at time t on its importer-given extrapolation (constant without a derivative).
+    static double inputAt(const fmu::Values& v, double t, ValueReference vr) {
+        const fmu::Values::Slot& s = v.slot(v.indexOf(*v.find(vr)));
+        return s.real + s.realDerivative * (t - s.realTime);
+    }
+
+    hsu::HsuOutputs evaluate(const fmu::Values& v, double t, double M, bool recoverable) const {
+        try {
+            if (rigMode_)
+                return model_->evaluateStroke(drive(v, t, kStroke, kStrokeRate),
+                                              inputAt(v, t, kStrokeRate), M);
+            return model_->evaluateWheel(drive(v, t, kWheelTravel, kWheelTravelRate),
+                                         inputAt(v, t, kWheelTravelRate), M);
+        } catch (const std::exception& e) {
+            // Off a table or outside the cylinder (e.g. a stroke beyond the oil length): the
+            // solver may recover with a smaller step; reported with the core's message.
+            if (recoverable)
+                throw fmu::Discard(e.what());
+            throw fmu::Error(e.what());
+        }
+    }
+
+    void loadShippedTables() {
+        if (env_.resourceDir.empty())
+            throw fmu::Error("the HSU FMU needs its resources/ folder (look-up tables)");
+        auto read = [&](std::string_view file) {
+            const auto path = env_.resourceDir / std::string(file);
+            try {
+                return hsu::readCsvFile(path.string());
+            } catch (const std::exception& e) {
+                throw fmu::Error("cannot load the table '" + path.string() + "': " + e.what());
+            }
+        };
+        const hsu::CsvTable fp = read(hsu::files::floatingPiston);
+        const hsu::CsvTable rv = read(hsu::files::valveResistance);
+        const hsu::CsvTable kin = read(hsu::files::kinematics);
+        try {
+            shipped_ = hsu::HsuTables::fromCsv(&fp, &rv, &kin);
+        } catch (const std::exception& e) {
+            throw fmu::Error("bad look-up table in '" + env_.resourceDir.string() +
+                             "': " + e.what());
+        }
+    }
+
+    template <std::size_t N>
+    bool changedFieldLogged(const hsu::HsuParameters& p,
+                            const std::array<std::string_view, N>& shape, const char* table) {
+        const std::string_view changed = changedField(p, shape);
+        if (changed.empty())
+            return false;
+        env_.log(fmu::LogCategory::Events, std::string("rebuilding the ") + table +
+                                               " table in memory: '" + std::string(changed) +
+                                               "' differs from the table shipped in resources/");
+        return true;
+    }
+
+    template <std::size_t N>
+    std::optional<hsu::LookupTable> shippedOrRebuilt(const hsu::HsuParameters& p,
+                                                     const std::array<std::string_view, N>& shape,
+                                                     const std::optional<hsu::LookupTable>& table,
+                                                     const char* name) {
+        if (changedFieldLogged(p, shape, name))
+            return std::nullopt;  // HsuModel generates it from the current parameters
+        return table;
+    }
+
+    hsu::LookupTable valveCharacteristic(const std::string& spec, double oilDensity) const {
+        // CSV text (it has a line break or a comma), or the name of a file in resources/.
+        const bool inlineText = spec.find_first_of("\n,") != std::string::npos;
+        std::string source = "valveCharacteristic";
+        std::string text = spec;
+        if (!inlineText) {
+            const std::filesystem::path name(spec);
+            if (name.is_absolute() || name.has_parent_path())
+                throw fmu::Error("valveCharacteristic: '" + spec +
+                                 "' must be CSV text or a plain file name in resources/");
+            const auto path = env_.resourceDir / name;
+            source = path.string();
+            text = readText(path);
+        }
+        try {
+            return hsu::HsuTables::valveCharacteristicFromCsv(hsu::parseCsv(text, source),
+                                                              oilDensity, source);
+        } catch (const std::exception& e) {
+            throw fmu::Error(std::string("valveCharacteristic refused: ") + e.what());
+        }
+    }
+
+    fmu::ModelEnvironment env_;
+    hsu::HsuTables shipped_;
+    std::optional<hsu::HsuModel> model_;
+    bool rigMode_ = false;
+    bool useTables_ = true;
+    std::string characteristic_;
+};
+
+}  // namespace
+
+std::unique_ptr<fmu::Model> fmu::createModel(const ModelEnvironment& environment) {
+    return std::make_unique<HsuFmuModel>(environment);
+}

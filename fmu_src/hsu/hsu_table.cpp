@@ -1,0 +1,167 @@
+// The HSU FMU's variable table: the names of interfaces.md, SI units, display units in bar, mm
+// and deg. The physics parameters come from hsu::parameterFields(), so every HsuParameters
+// field is a parameter of the FMU under the same name, with the core's default as start value.
+#include <string>
+#include <string_view>
+
+#include "fmu/model.hpp"
+#include "hsu/parameters.hpp"
+#include "hsu_variables.hpp"
+
+namespace {
+
+using fmu::Causality;
+using fmu::Type;
+using fmu::Variability;
+using fmu::Variable;
+using namespace hsu_fmu;
+
+std::string displayUnitFor(std::string_view unit) {
+    if (unit == "Pa")
+        return "bar";
+    if (unit == "m")
+        return "mm";
+    if (unit == "rad")
+        return "deg";
+    return "";
+}
+
+// Valve and orifice data may be changed during a run (a semi-active damper); geometry, fluid and
+// kinematics are fixed once initialised, since they define what the state M means.
+bool tunable(std::string_view name) {
+    return name.starts_with("valve") || name == "preOrificeDiameter" ||
+           name == "dischargeCoefficient" || name == "seatDischargeCoefficient" ||
+           name == "laminarPressureDrop";
+}
+
+Variable input(std::string name, ValueReference vr, std::string unit, std::string displayUnit,
+               std::string description) {
+    return {.name = std::move(name),
+            .vr = vr,
+            .causality = Causality::Input,
+            .variability = Variability::Continuous,
+            .start = 0.0,
+            .unit = std::move(unit),
+            .displayUnit = std::move(displayUnit),
+            .description = std::move(description)};
+}
+
+Variable output(std::string name, ValueReference vr, std::string unit, std::string displayUnit,
+                std::string description) {
+    return {.name = std::move(name),
+            .vr = vr,
+            .causality = Causality::Output,
+            .variability = Variability::Continuous,
+            .unit = std::move(unit),
+            .displayUnit = std::move(displayUnit),
+            .description = std::move(description)};
+}
+
+std::vector<Variable> variables() {
+    std::vector<Variable> v = {
+        input("wheelTravel", kWheelTravel, "m", "mm",
+              "delta, wheel travel relative to the hull, bump positive, 0 at full rebound"),
+        input("wheelTravelRate", kWheelTravelRate, "m/s", "", "d delta/dt"),
+        input("stroke", kStroke, "m", "mm",
+              "x, main-piston stroke into the cylinder (rig mode only), 0 at full rebound"),
+        input("strokeRate", kStrokeRate, "m/s", "", "u = dx/dt (rig mode only)"),
+        [] {
+            Variable f = output("wheelForce", kWheelForce, "N", "",
+                                "vertical force at the wheel station, P1*ap1*dx/ddelta plus stop "
+                                "forces; positive pushes the hull up");
+            f.providesOutputDerivative = true;
+            return f;
+        }(),
+        output("strutForce", kStrutForce, "N", "", "P1*ap1 along the unit's axis"),
+        output("pistonStroke", kPistonStroke, "m", "mm", "x, main-piston stroke"),
+        output("pistonVelocity", kPistonVelocity, "m/s", "", "u, main-piston velocity"),
+        output("p1", kP1, "Pa", "bar", "oil pressure at the main piston (chamber 1, gauge)"),
+        output("p2", kP2, "Pa", "bar", "oil pressure at the floating piston (chamber 2, gauge)"),
+        output("p3", kP3, "Pa", "bar", "gas pressure (chamber 3, gauge)"),
+        output("deltaP", kDeltaP, "Pa", "bar", "p1 - p2 across the damper valve"),
+        output("massFlow", kMassFlow, "kg/s", "",
+               "oil mass flow through the damper valve, chamber 1 -> 2 positive"),
+        output("floatingPistonPosition", kFloatingPistonPosition, "m", "mm",
+               "y, floating-piston displacement towards the gas end"),
+        output("valveLift", kValveLift, "m", "mm",
+               "h of the spring-loaded valve that is open (0 when closed)"),
+        {.name = "cavitating",
+         .vr = kCavitating,
+         .type = Type::Boolean,
+         .causality = Causality::Output,
+         .variability = Variability::Discrete,
+         .description = "p1 held at the cavitation floor"},
+        output("dissipatedEnergy", kDissipatedEnergy, "J", "",
+               "integral of deltaP*Q dt since initialisation"),
+        output("transferredMass", kTransferredMass, "kg", "",
+               "M, oil mass transferred from chamber 1 to chamber 2 since the reference state"),
+        output("leverRatio", kLeverRatio, "1", "", "dx/ddelta of the trailing arm"),
+        output("stopForce", kStopForce, "N", "", "bump/rebound stop force at the wheel"),
+        {.name = "beyondStop",
+         .vr = kBeyondStop,
+         .type = Type::Boolean,
+         .causality = Causality::Output,
+         .variability = Variability::Discrete,
+         .description = "wheel travel outside [0, maximum travel]: a stop is in contact"},
+        {.name = "rigMode",
+         .vr = kRigMode,
+         .type = Type::Boolean,
+         .causality = Causality::Parameter,
+         .variability = Variability::Fixed,
+         .start = false,
+         .description = "false: driven by wheelTravel; true: driven by stroke (the paper's rig)"},
+        {.name = "valveCharacteristic",
+         .vr = kValveCharacteristic,
+         .type = Type::String,
+         .causality = Causality::Parameter,
+         .variability = Variability::Fixed,
+         .start = std::string(""),
+         .description = "empty: the built-in valve law; otherwise a measured deltaP -> flow table "
+                        "replacing it: CSV text with columns 'deltaP [Pa]' and 'massFlow "
+                        "[kg/s]' or 'volumeFlow [m^3/s]', or the name of such a file in "
+                        "resources/"},
+        {.name = "useLookupTables",
+         .vr = kUseLookupTables,
+         .type = Type::Boolean,
+         .causality = Causality::Parameter,
+         .variability = Variability::Fixed,
+         .start = true,
+         .description = "true: the paper's look-up tables (floating piston, valve resistance, "
+                        "kinematics; shipped in resources/); false: the exact relations"},
+    };
+    const auto fields = hsu::parameterFields();
+    const hsu::HsuParameters defaults;
+    for (std::size_t i = 0; i < fields.size(); ++i) {
+        const auto& f = fields[i];
+        v.push_back({.name = std::string(f.name),
+                     .vr = physicsParameter(i),
+                     .causality = Causality::Parameter,
+                     .variability = tunable(f.name) ? Variability::Tunable : Variability::Fixed,
+                     .start = defaults.*(f.member),
+                     .unit = std::string(f.unit),
+                     .displayUnit = displayUnitFor(f.unit),
+                     .description = std::string(f.description)});
+    }
+    return v;
+}
+
+}  // namespace
+
+namespace fmu {
+
+const ModelInfo& modelInfo() {
+    static const ModelInfo info{
+        .modelName = "hsu",
+        .modelIdentifier = "hsu",
+        .description =
+            "Hydro-gas suspension unit with its trailing arm, one wheel station "
+            "(Cranfield 2005 model: compressible oil, adiabatic gas behind a floating "
+            "piston, two-stage damper valve with pre-orifice, cavitation)",
+        .version = "0.1.0",
+        .author = "hsu_vehicle project",
+        .needsResources = true,
+        .variables = variables()};
+    return info;
+}
+
+}  // namespace fmu

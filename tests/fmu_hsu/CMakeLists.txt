@@ -1,0 +1,27 @@
+# hsu.fmu through the FMI 2.0 C API (dlopen), against the recordings of tests/data/, and with FMPy.
+add_executable(hsu_fmu_tests test_rig_loops.cpp test_hsu_fmu_api.cpp)
+target_link_libraries(hsu_fmu_tests PRIVATE fmi2_api GTest::gtest_main ${CMAKE_DL_LIBS})
+find_package(Threads REQUIRED)
+target_link_libraries(hsu_fmu_tests PRIVATE Threads::Threads)
+target_include_directories(hsu_fmu_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
+    ${PROJECT_SOURCE_DIR}/tests/fmu_common)
+target_compile_definitions(hsu_fmu_tests PRIVATE
+    HSU_FMU_DIR="$<TARGET_PROPERTY:hsu_fmu,FMU_DIR>"
+    HSU_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+add_dependencies(hsu_fmu_tests hsu_fmu_fmu)
+gtest_discover_tests(hsu_fmu_tests DISCOVERY_TIMEOUT 60)
+
+# The binary: only fmi2* exported, only the C library family needed.
+add_test(NAME HsuFmuBinary.ExportsAndDependencies
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_binary.sh
+        $<TARGET_PROPERTY:hsu_fmu,FMU_BINARY>)
+
+# An independent importer: FMPy validates the archive and reproduces a recorded loop.
+add_test(NAME HsuFmuFmpy.Validate
+    COMMAND ${HSU_PYTHON} -c
+        "import sys; from fmpy.validation import validate_fmu; p = validate_fmu(sys.argv[1]); print(chr(10).join(p) or 'valid'); sys.exit(1 if p else 0)"
+        ${HSU_FMU_DIR}/hsu.fmu)
+add_test(NAME HsuFmuFmpy.SimulateRigLoop1Hz1mm
+    COMMAND ${HSU_PYTHON} ${PROJECT_SOURCE_DIR}/tests/reference/fmpy_rig.py
+        --fmu ${HSU_FMU_DIR}/hsu.fmu --csv ${PROJECT_SOURCE_DIR}/tests/data/rig_1hz_dv1_1mm.csv
+        --dv1 1 --freq 1)

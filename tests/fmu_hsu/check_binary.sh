@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# Checks an FMU shared object: it exports only fmi2* functions (nm -D) and needs only the C
+# library family (ldd: libc, libm, ld-linux, linux-vdso; libpthread, libdl, librt tolerated).
+set -euo pipefail
+so=$1
+extra=$(nm -D --defined-only "$so" | awk '{print $3}' | grep -v '^fmi2' || true)
+if [ -n "$extra" ]; then
+    echo "FAIL: $so exports non-fmi2 symbols:"; echo "$extra" | head -20; exit 1
+fi
+count=$(nm -D --defined-only "$so" | awk '{print $3}' | grep -c '^fmi2')
+deps=$(ldd "$so" | awk '{print $1}' | grep -v -E '^(linux-vdso\.so\.1|/lib64/ld-linux-x86-64\.so\.2|libc\.so\.6|libm\.so\.6|libpthread\.so\.0|libdl\.so\.2|librt\.so\.1)$' || true)
+if [ -n "$deps" ]; then
+    echo "FAIL: $so needs libraries outside the C library family:"; echo "$deps"; exit 1
+fi
+echo "ok: $so exports $count fmi2* functions and needs only: $(ldd "$so" | awk '{print $1}' | tr '\n' ' ')"
