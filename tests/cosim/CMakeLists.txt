@@ -23,8 +23,10 @@ add_executable(cosim_tests
     test_algorithm.cpp
     test_sweep.cpp
     test_vehicle.cpp
+    test_ssd.cpp
 )
-target_link_libraries(cosim_tests PRIVATE cosim PkgConfig::COSIM_TEST_LIBZIP GTest::gtest_main)
+target_link_libraries(cosim_tests PRIVATE cosim PkgConfig::COSIM_TEST_LIBZIP LibXml2::LibXml2
+    GTest::gtest_main)
 add_dependencies(cosim_tests cosim_test_mass cosim_test_coupler cosim_test_nodostep)
 target_compile_definitions(cosim_tests PRIVATE
     COSIM_TEST_MASS_SO="$<TARGET_FILE:cosim_test_mass>"
