@@ -1,8 +1,9 @@
 // The hull FMU model: vehicle_core's 8-DOF hull, the swept-sine terrain, the ISO 2631-1 Wk filter
 // and the ride-metric integrals, all integrated together by CVODE (fmu_common).
 //
-// State vector x (28):
-//   [0, 16)   hull and wheels (vehicle::HullState layout: z_s, θ, z_u1..6, rates)
+// State vector x (28), ordered so that the Jacobian is banded (upper 1, lower 9):
+//   [0, 16)   hull and wheels, one (position, rate) pair per degree of freedom k:
+//             x[2k] = q_k, x[2k+1] = q̇_k with q = (z_s, θ, z_u1, …, z_u6)
 //   [16, 24)  Wk filter (continuous state space, input z̈_d, states in m/s²)
 //   24        ∫ a_w² dt since rmsStartTime                 [m²/s³]
 //   25        ∫ a_w⁴ dt since rmsStartTime                 [m⁴/s⁷]
@@ -10,6 +11,8 @@
 //   27        kQuadratureScale · ∫ (stations on a stop) dt      [s]
 // The last two integrate step functions; the scale keeps them out of CVODE's error control (their
 // accuracy follows from the hull states' accuracy) so that each switch does not cut the step.
+// The Jacobian is analytic: the hull is linear apart from the lift-off clamp, and the driver's
+// acceleration (the filter input) depends on the wheel-force inputs only, not on the states.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -41,6 +44,33 @@ constexpr std::size_t kLiftoff = kIntegralA4 + 1;
 constexpr std::size_t kStopTime = kLiftoff + 1;
 constexpr std::size_t kStateCount = kStopTime + 1;  // 28
 constexpr double kQuadratureScale = 1e-6;
+constexpr long kUpperBandwidth = 1;  // position ← rate; filter sections
+constexpr long kLowerBandwidth = 9;  // ∫a⁴ (row 25) ← first filter state (column 16)
+
+// Hull state from the interleaved layout, and derivatives into it.
+vehicle::HullState hullState(std::span<const double> x) {
+    vehicle::HullState s;
+    s.heave = x[0];
+    s.heaveRate = x[1];
+    s.pitch = x[2];
+    s.pitchRate = x[3];
+    for (std::size_t i = 0; i < kStations; ++i) {
+        s.wheel[i] = x[4 + 2 * i];
+        s.wheelRate[i] = x[5 + 2 * i];
+    }
+    return s;
+}
+
+void storeHullDerivative(const vehicle::HullState& d, std::span<double> dxdt) {
+    dxdt[0] = d.heave;
+    dxdt[1] = d.heaveRate;
+    dxdt[2] = d.pitch;
+    dxdt[3] = d.pitchRate;
+    for (std::size_t i = 0; i < kStations; ++i) {
+        dxdt[4 + 2 * i] = d.wheel[i];
+        dxdt[5 + 2 * i] = d.wheelRate[i];
+    }
+}
 
 class HullFmuModel final : public fmu::Model {
   public:
@@ -99,7 +129,43 @@ class HullFmuModel final : public fmu::Model {
         o.relativeTolerance = 1e-6;
         o.absoluteTolerance = 1e-8;
         o.maxSteps = 200000;
+        o.linearSolver = fmu::LinearSolverKind::Band;
+        o.upperBandwidth = kUpperBandwidth;
+        o.lowerBandwidth = kLowerBandwidth;
         return o;
+    }
+
+    bool hasJacobian() const override { return true; }
+
+    void jacobian(const fmu::Values& v, double t, std::span<const double> x,
+                  std::span<const double>, fmu::JacobianRef& J) override {
+        const Evaluation e = evaluate(v, t, x);
+        const auto& p = hull_->parameters();
+        for (std::size_t k = 0; k < kHullStates / 2; ++k) {
+            J.set(2 * k, 2 * k + 1, 1.0);  // d(q_k)/dt = q̇_k
+        }
+        for (std::size_t i = 0; i < kStations; ++i) {
+            if (e.hull.liftedOff[i] == 0.0) {  // mu·z̈_u = Ft − fs − mu·g, Ft linear in z_u, ż_u
+                J.set(5 + 2 * i, 4 + 2 * i, -p.trackStiffness / p.unsprungMass);
+                J.set(5 + 2 * i, 5 + 2 * i, -p.trackDamping / p.unsprungMass);
+            }
+        }
+        for (std::size_t i = 0; i < kFilterStates; ++i) {
+            for (std::size_t j = 0; j < kFilterStates; ++j) {
+                const double a = wk_.A(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
+                if (a != 0.0) {
+                    J.set(kFilter0 + i, kFilter0 + j, a);
+                }
+            }
+        }
+        if (t >= p.rmsStartTime) {  // a_w = C·x_f (D = 0 for Wk)
+            const double aw = e.weighted;
+            for (std::size_t j = 0; j < kFilterStates; ++j) {
+                const double cj = wk_.C(static_cast<Eigen::Index>(j));
+                J.set(kIntegralA2, kFilter0 + j, 2.0 * aw * cj);
+                J.set(kIntegralA4, kFilter0 + j, 4.0 * aw * aw * aw * cj);
+            }
+        }
     }
 
     void initialState(const fmu::Values&, double t, std::span<double> x) override {
@@ -115,8 +181,7 @@ class HullFmuModel final : public fmu::Model {
     void derivatives(const fmu::Values& v, double t, std::span<const double> x,
                      std::span<double> dxdt) override {
         const Evaluation e = evaluate(v, t, x);
-        const auto d = e.hull.derivative.toVector();
-        std::copy(d.begin(), d.end(), dxdt.begin());
+        storeHullDerivative(e.hull.derivative, dxdt);
 
         // Wk filter: ẋ_f = A·x_f + B·z̈_d
         const double u = e.hull.driverAcceleration;
@@ -241,7 +306,7 @@ class HullFmuModel final : public fmu::Model {
 
     Evaluation evaluate(const fmu::Values& v, double t, std::span<const double> x) const {
         Evaluation e;
-        e.state = vehicle::HullState::fromVector(x.data());
+        e.state = hullState(x);
         e.travel = hull_->wheelTravel(e.state);
         if (sweepActive()) {
             e.ground = terrain_->at(t - startTime_);
