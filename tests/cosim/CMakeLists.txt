@@ -35,4 +35,5 @@ target_compile_definitions(cosim_tests PRIVATE
     COSIM_TEST_FMU_DIR="${HSU_FMU_DIR}"
     COSIM_TEST_RIDE_SSD="${PROJECT_SOURCE_DIR}/tools/cosim/ride.ssd"
     COSIM_TEST_PYTHON="${HSU_PYTHON}")
-gtest_discover_tests(cosim_tests DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(cosim_tests DISCOVERY_TIMEOUT 60
+    PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")

@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
+
+#include <fmt/format.h>
 
 #include "cosim/error.hpp"
 #include "cosim/ssd.hpp"
@@ -277,6 +280,96 @@ TEST_F(CosimAlgorithm, ResetAllowsAnIdenticalSecondRun) {
     const double first = once();
     EXPECT_EQ(once(), first);
     EXPECT_NEAR(first, p_.x1(0.2), 1e-4);
+}
+
+// The same oscillator built from fmu_common's test FMUs (CVODE inside, tolerance 1e-10): two
+// `mass` FMUs and two `spring` FMUs (one per body, since a spring FMU gives the force on its
+// first body only), four components in all.
+std::string fmuCommonSsd(const TwoMass& p) {
+    auto param = [](const char* name, double value) {
+        return fmt::format("<ssv:Parameter name=\"{}\"><ssv:Real value=\"{}\"/></ssv:Parameter>",
+                           name, value);
+    };
+    auto component = [](const std::string& name, const char* source, const std::string& params) {
+        return fmt::format(
+            "<ssd:Component name=\"{}\" source=\"{}\"><ssd:ParameterBindings>"
+            "<ssd:ParameterBinding><ssd:ParameterValues><ssv:ParameterSet version=\"1.0\" "
+            "name=\"p\"><ssv:Parameters>{}</ssv:Parameters></ssv:ParameterSet>"
+            "</ssd:ParameterValues></ssd:ParameterBinding></ssd:ParameterBindings>"
+            "</ssd:Component>",
+            name, source, params);
+    };
+    auto link = [](const char* a, const char* x, const char* b, const char* y) {
+        return fmt::format(
+            "<ssd:Connection startElement=\"{}\" startConnector=\"{}\" "
+            "endElement=\"{}\" endConnector=\"{}\"/>",
+            a, x, b, y);
+    };
+    const std::string spring = param("stiffness", p.k) + param("damping", p.c) + param("length", 0);
+    return "<?xml version=\"1.0\"?>\n<ssd:SystemStructureDescription version=\"1.0\" name=\"t\" "
+           "xmlns:ssd=\"http://ssp-standard.org/SSP1/SystemStructureDescription\" "
+           "xmlns:ssv=\"http://ssp-standard.org/SSP1/SystemStructureParameterValues\">"
+           "<ssd:System name=\"s\"><ssd:Elements>" +
+           component("body1", "mass.fmu",
+                     param("mass", p.m1) + param("x0", p.x10) + param("v0", p.v10)) +
+           component("body2", "mass.fmu",
+                     param("mass", p.m2) + param("x0", p.x20) + param("v0", p.v20)) +
+           component("spring1", "spring.fmu", spring) + component("spring2", "spring.fmu", spring) +
+           "</ssd:Elements><ssd:Connections>" + link("body1", "x", "spring1", "x1") +
+           link("body1", "v", "spring1", "v1") + link("body2", "x", "spring1", "x2") +
+           link("body2", "v", "spring1", "v2") + link("body2", "x", "spring2", "x1") +
+           link("body2", "v", "spring2", "v1") + link("body1", "x", "spring2", "x2") +
+           link("body1", "v", "spring2", "v2") + link("spring1", "force", "body1", "force") +
+           link("spring2", "force", "body2", "force") +
+           "</ssd:Connections></ssd:System></ssd:SystemStructureDescription>\n";
+}
+
+TEST(CosimFmuCommon, TwoMassesAndSpringsConvergeToTheAnalyticSolution) {
+    fs::path dir = COSIM_TEST_FMU_DIR;
+    if (const char* env = std::getenv("HSU_FMU_DIR"); env != nullptr && *env != '\0') {
+        dir = env;
+    }
+    if (!fs::is_regular_file(dir / "mass.fmu") || !fs::is_regular_file(dir / "spring.fmu")) {
+        GTEST_SKIP() << "fmu_common's mass.fmu and spring.fmu are not built in " << dir;
+    }
+    Sandbox box("fmu-common");
+    const TwoMass p;
+    writeText(box.in("osc.ssd"), fmuCommonSsd(p));
+    const auto ssd = readSsd(box.in("osc.ssd"), {dir});
+    FmuCache cache;
+    auto sink = std::make_shared<LogSink>(stderr);
+    auto maxError = [&](AlgorithmOptions o) {
+        System s(ssd, cache, sink);
+        s.enterInitialization(0.0, 1.0, {});
+        s.propagate(3);
+        s.exitInitialization(o);
+        const auto x = s.instance("body1").description().at("x").valueReference;
+        double worst = 0.0;
+        s.run(toTicks(1.0, "stop"), o, [&](Ticks t) {
+            worst = std::max(worst, std::fabs(s.instance("body1").getReal(x) - p.x1(toSeconds(t))));
+        });
+        return worst;
+    };
+    for (const bool extrapolate : {false, true}) {
+        for (const Coupling coupling : {Coupling::jacobi, Coupling::gaussSeidel}) {
+            AlgorithmOptions o;
+            o.extrapolateInputs = extrapolate;
+            o.coupling = coupling;
+            o.step_s = 4e-3;
+            const double e4 = maxError(o);
+            o.step_s = 2e-3;
+            const double e2 = maxError(o);
+            const double order = std::log2(e4 / e2);
+            const double expected = extrapolate ? 2.0 : 1.0;
+            std::fprintf(stderr, "%s, %s extrapolation: max error %.3g m (4 ms), %.3g m (2 ms)\n",
+                         coupling == Coupling::jacobi ? "Jacobi" : "Gauss-Seidel",
+                         extrapolate ? "with" : "without", e4, e2);
+            EXPECT_NEAR(order, expected, 0.3)
+                << (coupling == Coupling::jacobi ? "Jacobi" : "Gauss-Seidel")
+                << (extrapolate ? " with" : " without") << " extrapolation: errors " << e4 << ", "
+                << e2;
+        }
+    }
 }
 
 }  // namespace

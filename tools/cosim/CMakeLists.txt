@@ -38,3 +38,24 @@ configure_file(${CMAKE_CURRENT_SOURCE_DIR}/../plots/ride_sweep.py
     ${CMAKE_CURRENT_BINARY_DIR}/ride_sweep.py COPYONLY)
 install(TARGETS hsu-cosim RUNTIME DESTINATION bin)
 install(FILES ride.ssd ${CMAKE_CURRENT_SOURCE_DIR}/../plots/ride_sweep.py DESTINATION bin)
+
+# ride.ssp: the SSP archive of the built-in vehicle (SystemStructure.ssd + resources/*.fmu),
+# built when both FMU targets exist (fmu_src is configured before tools/).
+if(TARGET hsu_fmu AND TARGET hull_fmu)
+    set(ride_ssp_dir ${CMAKE_CURRENT_BINARY_DIR}/ride_ssp)
+    set(ride_ssp ${CMAKE_CURRENT_BINARY_DIR}/ride.ssp)
+    add_custom_command(OUTPUT ${ride_ssp}
+        COMMAND ${CMAKE_COMMAND} -E rm -rf ${ride_ssp_dir}
+        COMMAND ${CMAKE_COMMAND} -E make_directory ${ride_ssp_dir}/resources
+        COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/ride.ssd
+            ${ride_ssp_dir}/SystemStructure.ssd
+        COMMAND ${CMAKE_COMMAND} -E copy $<TARGET_PROPERTY:hsu_fmu,FMU_FILE>
+            $<TARGET_PROPERTY:hull_fmu,FMU_FILE> ${ride_ssp_dir}/resources/
+        COMMAND ${CMAKE_COMMAND} -E chdir ${ride_ssp_dir}
+            ${CMAKE_COMMAND} -E tar cf ${ride_ssp} --format=zip SystemStructure.ssd resources
+        DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ride.ssd hsu_fmu_fmu hull_fmu_fmu
+            $<TARGET_PROPERTY:hsu_fmu,FMU_FILE> $<TARGET_PROPERTY:hull_fmu,FMU_FILE>
+        COMMENT "Packing ride.ssp (ride.ssd + hsu.fmu + hull.fmu)"
+        VERBATIM)
+    add_custom_target(ride_ssp ALL DEPENDS ${ride_ssp})
+endif()

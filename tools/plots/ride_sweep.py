@@ -62,8 +62,10 @@ def main(argv=None):
             ax.plot([o["pre_orifice_mm"]], [o["wk_rms_m_s2"]], marker="*", markersize=14,
                     color=line.get_color(), markeredgecolor="black", zorder=5)
             note = "no minimum in range" if edge else f"optimum {o['pre_orifice_mm']:.2f} mm"
+            right = o["pre_orifice_mm"] > 0.5 * (min(d) + max(d))
             ax.annotate(note, (o["pre_orifice_mm"], o["wk_rms_m_s2"]), textcoords="offset points",
-                        xytext=(6, -12), fontsize=8, color=line.get_color())
+                        xytext=(-8 if right else 8, -14), ha="right" if right else "left",
+                        fontsize=8, color=line.get_color())
     ax.set_xlabel("Damper orifice diameter, $d_{v1}$ (mm)")
     ax.set_ylabel("Weighted rms acceleration at the driver (m/s$^2$)")
     ax.set_title("Ride sweep (cf. Fig. 15): ISO 2631-1 $W_k$ rms vs damper orifice")
