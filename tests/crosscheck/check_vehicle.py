@@ -18,6 +18,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import resource
 import subprocess
 import sys
 import tempfile
@@ -47,8 +48,11 @@ def cosim_run(args, extrapolate: bool = True) -> dict:
         if args.coupling != "jacobi":
             cmd += ["--coupling", args.coupling]
         start = time.perf_counter()
+        cpu0 = resource.getrusage(resource.RUSAGE_CHILDREN)
         r = subprocess.run(cmd, capture_output=True, text=True)
         process_wall = time.perf_counter() - start
+        cpu1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+        cpu = (cpu1.ru_utime - cpu0.ru_utime) + (cpu1.ru_stime - cpu0.ru_stime)
         if r.returncode != 0:
             raise RuntimeError(f"{' '.join(cmd)} failed ({r.returncode}): {r.stderr.strip()}")
         with open(os.path.join(tmp, "out.json")) as f:
@@ -61,6 +65,7 @@ def cosim_run(args, extrapolate: bool = True) -> dict:
             "stop_time_s": meta.get("stop_time_s"),
             "wall_time_s": meta["wall_time_s"],
             "process_wall_time_s": process_wall,
+            "process_cpu_time_s": cpu,
         }
 
 
@@ -102,7 +107,9 @@ def main(argv=None) -> int:
         print(f"{'ok  ' if ok else 'FAIL'} {name}: driverWeightedRms {b:.10g} vs hsu-cosim "
               f"{a:.10g} m/s2, relative difference {rel:.2e} (limit {limit:g}); wall time "
               f"{theirs['wall_time_s']:.2f} s vs {ours['wall_time_s']:.2f} s "
-              f"(ratio {theirs['wall_time_s'] / ours['wall_time_s']:.2f})")
+              f"(ratio {theirs['wall_time_s'] / ours['wall_time_s']:.2f}); CPU time "
+              f"{theirs['process_cpu_time_s']:.2f} s vs {ours['process_cpu_time_s']:.2f} s "
+              f"(ratio {theirs['process_cpu_time_s'] / ours['process_cpu_time_s']:.2f})")
         if not ok:
             failures.append(name)
 
@@ -111,7 +118,9 @@ def main(argv=None) -> int:
     if args.check in ("fmpy", "both"):
         v = argparse.Namespace(**vars(args), order=None, no_extrapolation=False, init_passes=3,
                                no_static=False)
+        cpu0 = time.process_time()
         r = fmpy_vehicle.run(v)
+        r["process_cpu_time_s"] = time.process_time() - cpu0
         print(json.dumps(r))
         if ours.get("static_wheel_travel_m") is not None:
             d = abs(r["static_wheel_travel_m"] - ours["static_wheel_travel_m"])
@@ -130,7 +139,9 @@ def main(argv=None) -> int:
             print(f"SKIP libcosim: libcosimpy cannot be imported ({e})")
             return SKIP if args.check == "libcosim" else (1 if failures else 0)
         v = argparse.Namespace(**vars(args), keep=False, no_static=False)
+        cpu0 = time.process_time()
         r = libcosim_ride.run(v)
+        r["process_cpu_time_s"] = time.process_time() - cpu0
         print(json.dumps(r))
         # libcosim holds inputs over a step; hsu-cosim extrapolates them by default
         compare("libcosim vs hsu-cosim (extrapolated)", ours, r, args.tolerance)
