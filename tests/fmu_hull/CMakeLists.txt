@@ -13,3 +13,7 @@ gtest_discover_tests(fmu_hull_tests DISCOVERY_TIMEOUT 60)
 add_test(NAME FmuHull.FmpyValidateAndSimulateAtRest
     COMMAND ${HSU_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/fmpy_check.py
             $<TARGET_PROPERTY:hull_fmu,FMU_FILE>)
+
+# Only fmi2* exported, no shared-library dependency beyond libc/libm/loader.
+add_test(NAME FmuHull.ExportsAndStaticLinking
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_binary.sh $<TARGET_PROPERTY:hull_fmu,FMU_BINARY>)

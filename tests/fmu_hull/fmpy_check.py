@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
-"""FMPy checks of hull.fmu: `fmpy validate` finds no problem, and `fmpy simulate` with the wheel
-forces at their start value (the static load ms·g/6) and flat ground stays at rest.
+"""FMPy checks of hull.fmu: the archive holds the model description, the binary and the
+documentation; `fmpy validate` finds no problem; and `fmpy simulate` with the wheel forces at
+their start value (the static load ms·g/6) and flat ground stays at rest.
 
 Usage: fmpy_check.py path/to/hull.fmu
 """
@@ -8,12 +9,20 @@ import os
 import subprocess
 import sys
 import tempfile
+import zipfile
 
 import numpy as np
 
 
 def main() -> int:
     fmu = sys.argv[1]
+    with zipfile.ZipFile(fmu) as archive:
+        names = set(archive.namelist())
+    missing = [n for n in ("modelDescription.xml", "binaries/linux64/hull.so",
+                           "documentation/index.html") if n not in names]
+    if missing:
+        print("FAIL: the archive lacks", missing)
+        return 1
     fmpy = [sys.executable, "-m", "fmpy.cli"]
     validate = subprocess.run(fmpy + ["validate", fmu], capture_output=True, text=True)
     print(validate.stdout.strip(), validate.stderr.strip())
