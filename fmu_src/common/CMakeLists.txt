@@ -12,10 +12,15 @@ add_library(fmu_common STATIC
     src/state_blob.cpp)
 add_library(fmu::common ALIAS fmu_common)
 target_include_directories(fmu_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# SUNDIALS from its static archives only. Debian's SUNDIALS::sunlinsol{dense,band}_static carry
+# SUNDIALS::sunmatrix{dense,band}_shared in their link interface (a packaging slip), which can
+# put libsundials_sunmatrix*.so into the FMU's DT_NEEDED: take those two archives by file,
+# in dependency order (cvode -> linear solvers -> matrices -> vector).
 target_link_libraries(fmu_common PUBLIC fmi2_api
-    SUNDIALS::cvode_static SUNDIALS::nvecserial_static
-    SUNDIALS::sunmatrixdense_static SUNDIALS::sunlinsoldense_static
-    SUNDIALS::sunmatrixband_static SUNDIALS::sunlinsolband_static)
+    SUNDIALS::cvode_static
+    $<TARGET_FILE:SUNDIALS::sunlinsoldense_static> $<TARGET_FILE:SUNDIALS::sunlinsolband_static>
+    SUNDIALS::sunmatrixdense_static SUNDIALS::sunmatrixband_static
+    SUNDIALS::nvecserial_static m)
 set_target_properties(fmu_common PROPERTIES
     CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 

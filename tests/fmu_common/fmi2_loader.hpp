@@ -17,23 +17,24 @@
 
 namespace fmi2test {
 
-#define FMI2TEST_FUNCTIONS(X)                                                                 \
-    X(GetTypesPlatform)                                                                       \
-    X(GetVersion)                                                                             \
-    X(SetDebugLogging) X(Instantiate) X(FreeInstance) X(SetupExperiment)                      \
-        X(EnterInitializationMode) X(ExitInitializationMode) X(Terminate) X(Reset) X(GetReal) \
-            X(GetInteger) X(GetBoolean) X(GetString) X(SetReal) X(SetInteger) X(SetBoolean)   \
-                X(SetString) X(GetFMUstate) X(SetFMUstate) X(FreeFMUstate)                    \
-                    X(SerializedFMUstateSize) X(SerializeFMUstate) X(DeSerializeFMUstate)     \
-                        X(GetDirectionalDerivative) X(SetRealInputDerivatives)                \
-                            X(GetRealOutputDerivatives) X(DoStep) X(CancelStep) X(GetStatus)  \
-                                X(GetRealStatus) X(GetIntegerStatus) X(GetBooleanStatus)      \
-                                    X(GetStringStatus)
+#define FMI2TEST_FUNCTIONS(X)                                                                     \
+    X(GetTypesPlatform)                                                                           \
+    X(GetVersion)                                                                                 \
+    X(SetDebugLogging)                                                                            \
+    X(Instantiate) X(FreeInstance) X(SetupExperiment) X(EnterInitializationMode)                  \
+        X(ExitInitializationMode) X(Terminate) X(Reset) X(GetReal) X(GetInteger) X(GetBoolean)    \
+            X(GetString) X(SetReal) X(SetInteger) X(SetBoolean) X(SetString) X(GetFMUstate)       \
+                X(SetFMUstate) X(FreeFMUstate) X(SerializedFMUstateSize) X(SerializeFMUstate)     \
+                    X(DeSerializeFMUstate) X(GetDirectionalDerivative) X(SetRealInputDerivatives) \
+                        X(GetRealOutputDerivatives) X(DoStep) X(CancelStep) X(GetStatus)          \
+                            X(GetRealStatus) X(GetIntegerStatus) X(GetBooleanStatus)              \
+                                X(GetStringStatus)
 
 class Library {
   public:
     explicit Library(const std::string& path) {
-        handle_ = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+        // NODELETE: the code stays mapped after dlclose, so sanitizer reports can name it
+        handle_ = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL | RTLD_NODELETE);
         if (!handle_)
             throw std::runtime_error(std::string("dlopen failed: ") + dlerror());
 #define FMI2TEST_LOAD(name)                                                   \
