@@ -6,7 +6,7 @@ c = 4 N·s/m) split across the two test FMUs of tests/fmu_common.
 
 Exact: x(t) = x0·e^(−ζωt)·(cos ωd·t + ζω/ωd·sin ωd·t), ω = √(k/m) = 10 rad/s, ζ = 0.1.
 
-Checks (exit code 1 on any failure, 77 when libcosimpy or the FMUs are missing):
+Checks (exit code 1 on any failure, else 77 when libcosimpy or the FMUs are missing):
  1. libcosim and FMPy, both plain Jacobi with zero-order-hold inputs, agree to 1e-9 of x0 at
     every one of a few stop times (same scheme, two implementations).
  2. The zero-order-hold Jacobi error against the exact x(T) is first order in h: halving h
@@ -92,12 +92,13 @@ def main(argv=None) -> int:
             failures.append(what)
 
     # 1. libcosim vs FMPy, same scheme
+    libcosim_missing = None
     try:
         import libcosimpy  # noqa: F401
     except ImportError as e:
-        print(f"SKIP: libcosimpy cannot be imported ({e})")
-        return SKIP
-    for stop in (0.25, 1.0, 2.0):
+        libcosim_missing = f"libcosimpy cannot be imported ({e})"
+        print(f"SKIP libcosim: {libcosim_missing}")
+    for stop in (0.25, 1.0, 2.0) if libcosim_missing is None else ():
         a = fmpy_x(system, 1e-3, stop, extrapolate=False)
         b = libcosim_x(ssd, args.fmu_dir, 1e-3, stop)
         check(abs(a - b) <= 1e-9 * X0, f"T = {stop} s: FMPy x = {a:.12g}, libcosim x = {b:.12g}")
@@ -126,6 +127,9 @@ def main(argv=None) -> int:
     if failures:
         print(f"{len(failures)} check(s) failed")
         return 1
+    if libcosim_missing is not None:
+        print(f"the other checks passed; reporting SKIP because {libcosim_missing}")
+        return SKIP
     return 0
 
 
