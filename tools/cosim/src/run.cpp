@@ -167,7 +167,7 @@ namespace {
 // Sampled during a run: the ride metrics that need the whole time history.
 class MetricsCollector {
   public:
-    MetricsCollector(System& system, const VehicleLayout& layout) : system_(system) {
+    MetricsCollector(System& system, const VehicleLayout& layout) {
         if (layout.hull) {
             hull_ = &system.instance(*layout.hull);
             const auto& md = hull_->description();
@@ -249,7 +249,6 @@ class MetricsCollector {
         const ScalarVariable* stop;
         bool wasInStop;
     };
-    System& system_;
     Instance* hull_ = nullptr;
     std::optional<fmi2ValueReference> accel_;
     std::vector<fmi2ValueReference> trackForce_;

@@ -195,6 +195,19 @@ void System::resolveConnections() {
         components_[d].inputLinks.push_back(links_.size());
         links_.push_back(link);
     }
+    for (std::size_t l = 0; l < links_.size(); ++l) {
+        Component& c = components_[links_[l].source];
+        if (links_[l].type == VarType::Real) {
+            c.outputVrs.push_back(links_[l].sourceVr);
+            c.outputLinks.push_back(l);
+            if (links_[l].extrapolate) {
+                c.derivativeVrs.push_back(links_[l].sourceVr);
+                c.derivativeLinks.push_back(l);
+            }
+        } else {
+            c.discreteOutputLinks.push_back(l);
+        }
+    }
     linkValue_.assign(links_.size(), 0.0);
     linkPrevious_.assign(links_.size(), 0.0);
     linkSlope_.assign(links_.size(), 0.0);
@@ -234,47 +247,32 @@ void System::enterInitialization(double startTime_s, std::optional<double> stopT
     }
 }
 
-void System::readOutputs(std::size_t component, std::vector<double>& into) {
-    Instance& inst = *components_[component].instance;
-    std::vector<fmi2ValueReference> vrs;
-    std::vector<std::size_t> which;
-    std::vector<fmi2ValueReference> dvrs;
-    std::vector<std::size_t> dwhich;
-    for (std::size_t l = 0; l < links_.size(); ++l) {
+void System::readOutputs(std::size_t component, std::vector<double>& into, bool withDerivatives) {
+    Component& c = components_[component];
+    Instance& inst = *c.instance;
+    if (!c.outputVrs.empty()) {
+        c.scratch.resize(c.outputVrs.size());
+        inst.getReal(c.outputVrs, c.scratch);
+        for (std::size_t i = 0; i < c.outputLinks.size(); ++i) {
+            into[c.outputLinks[i]] = c.scratch[i];
+        }
+    }
+    for (const std::size_t l : c.discreteOutputLinks) {
         const Link& link = links_[l];
-        if (link.source != component) {
-            continue;
-        }
-        if (link.type == VarType::Real) {
-            vrs.push_back(link.sourceVr);
-            which.push_back(l);
-            if (link.extrapolate) {
-                dvrs.push_back(link.sourceVr);
-                dwhich.push_back(l);
-            }
+        int v = 0;
+        if (link.type == VarType::Boolean) {
+            inst.getBoolean(std::span(&link.sourceVr, 1), std::span(&v, 1));
         } else {
-            int v = 0;
-            if (link.type == VarType::Boolean) {
-                inst.getBoolean(std::span(&link.sourceVr, 1), std::span(&v, 1));
-            } else {
-                inst.getInteger(std::span(&link.sourceVr, 1), std::span(&v, 1));
-            }
-            into[l] = v;
+            inst.getInteger(std::span(&link.sourceVr, 1), std::span(&v, 1));
         }
+        into[l] = v;
     }
-    if (!vrs.empty()) {
-        std::vector<double> values(vrs.size());
-        inst.getReal(vrs, values);
-        for (std::size_t i = 0; i < which.size(); ++i) {
-            into[which[i]] = values[i];
-        }
-    }
-    if (!dvrs.empty() && &into == &linkValue_) {
-        std::vector<double> slopes(dvrs.size());
-        const std::vector<int> order(dvrs.size(), 1);
-        inst.getRealOutputDerivatives(dvrs, order, slopes);
-        for (std::size_t i = 0; i < dwhich.size(); ++i) {
-            linkSlope_[dwhich[i]] = slopes[i];
+    if (withDerivatives && !c.derivativeVrs.empty()) {
+        c.scratch.resize(c.derivativeVrs.size());
+        c.orders.assign(c.derivativeVrs.size(), 1);
+        inst.getRealOutputDerivatives(c.derivativeVrs, c.orders, c.scratch);
+        for (std::size_t i = 0; i < c.derivativeLinks.size(); ++i) {
+            linkSlope_[c.derivativeLinks[i]] = c.scratch[i];
         }
     }
 }
@@ -324,7 +322,7 @@ void System::setInputs(std::size_t component, bool withDerivatives, double step_
 void System::propagate(int passes) {
     for (int pass = 0; pass < passes; ++pass) {
         for (std::size_t c = 0; c < components_.size(); ++c) {
-            readOutputs(c, linkPrevious_);  // values only, no derivatives in initialisation
+            readOutputs(c, linkPrevious_, false);  // no derivatives in initialisation
         }
         linkValue_ = linkPrevious_;
         for (std::size_t c = 0; c < components_.size(); ++c) {
@@ -333,9 +331,9 @@ void System::propagate(int passes) {
     }
 }
 
-void System::exchangeAll() {
+void System::exchangeAll(bool withDerivatives) {
     for (std::size_t c = 0; c < components_.size(); ++c) {
-        readOutputs(c, linkValue_);
+        readOutputs(c, linkValue_, withDerivatives);
     }
 }
 
@@ -347,7 +345,7 @@ void System::exitInitialization(const AlgorithmOptions& options) {
     // Outputs with direct feedthrough may still reflect inputs set during initialisation:
     // settle the loop once more before the first step.
     propagate(2);
-    exchangeAll();
+    exchangeAll(options.extrapolateInputs);
 }
 
 void System::step(const AlgorithmOptions& options) {
@@ -371,7 +369,7 @@ void System::step(const AlgorithmOptions& options) {
             }
         }
         for (std::size_t c = 0; c < n; ++c) {
-            readOutputs(c, linkValue_);
+            readOutputs(c, linkValue_, options.extrapolateInputs);
         }
     } else {
         std::vector<std::size_t> order;
@@ -393,7 +391,7 @@ void System::step(const AlgorithmOptions& options) {
         for (const std::size_t c : order) {
             setInputs(c, options.extrapolateInputs, h_s, &stepped);
             components_[c].instance->doStep(t, h_s);
-            readOutputs(c, linkValue_);
+            readOutputs(c, linkValue_, options.extrapolateInputs);
             stepped[c] = true;
         }
     }

@@ -123,12 +123,17 @@ class System {
         std::unique_ptr<Instance> instance;
         const SsdComponent* definition = nullptr;
         std::vector<std::size_t> inputLinks;  ///< indices into links_ ending here
+        // Outputs read after each step (links_ starting here), batched per call:
+        std::vector<fmi2ValueReference> outputVrs, derivativeVrs;
+        std::vector<std::size_t> outputLinks, derivativeLinks, discreteOutputLinks;
+        std::vector<double> scratch;
+        std::vector<int> orders;
     };
     void resolveConnections();
     void setInputs(std::size_t component, bool withDerivatives, double step_s,
                    const std::vector<bool>* steppedThisStep);
-    void readOutputs(std::size_t component, std::vector<double>& into);
-    void exchangeAll();
+    void readOutputs(std::size_t component, std::vector<double>& into, bool withDerivatives);
+    void exchangeAll(bool withDerivatives);
 
     SystemStructure structure_;
     std::vector<Component> components_;
