@@ -1,0 +1,140 @@
+// The monolithic reference (tools/monolithic) on its own, and the co-simulation (hsu-cosim's
+// Runner on tools/cosim/ride.ssd with the built FMUs) against it. Short sweeps (the 0.1 -> 30 Hz
+// log sweep compressed into kSweepDuration_s) keep the test run short; the full 60 s figures are
+// in the README's performance section (tools/bench).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <optional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "cosim/run.hpp"
+#include "cosim/ssd.hpp"
+#include "hsu/model.hpp"
+#include "monolithic/ride_model.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr double kSweepDuration_s = 4.0;
+
+std::optional<fs::path> vehicleFmuDir() {
+    std::vector<fs::path> candidates;
+    if (const char* env = std::getenv("HSU_FMU_DIR"); env != nullptr && *env != '\0') {
+        candidates.emplace_back(env);
+    }
+    candidates.emplace_back(MONOLITHIC_TEST_FMU_DIR);
+    for (const auto& dir : candidates) {
+        if (fs::is_regular_file(dir / "hsu.fmu") && fs::is_regular_file(dir / "hull.fmu")) {
+            return dir;
+        }
+    }
+    return std::nullopt;
+}
+
+monolithic::RideModel model(double orifice_mm, double groundVelocity_m_s,
+                            double sweepDuration_s = kSweepDuration_s) {
+    hsu::HsuParameters hp;
+    hp.preOrificeDiameter = orifice_mm * 1e-3;
+    vehicle::VehicleParameters vp;
+    vp.groundVelocityAmplitude = groundVelocity_m_s;
+    vp.sweepDuration = sweepDuration_s;
+    return monolithic::RideModel(hp, vp);
+}
+
+TEST(MonolithicModel, StaticEquilibriumIsTheHsuStaticPointForTheStationLoad) {
+    const monolithic::RideModel m = model(3.0, 0.0);
+    // Independent path: hsu_core's own inverse static problem for the station load ms g / 6.
+    const vehicle::VehicleParameters vp;
+    const double load_N = vp.sprungMass * vp.gravity / 6.0;
+    const hsu::StaticPoint sp = m.hsu().staticPointForLoad(load_N);
+    EXPECT_NEAR(m.staticWheelTravel(), sp.wheelTravel, 1e-6);
+    // physics.md §6: δ_s = 0.1737 m (full CVODE model), 0.175 m quasi-statically.
+    EXPECT_NEAR(m.staticWheelTravel(), 0.1737, 0.02 * 0.1737);
+}
+
+TEST(MonolithicModel, FlatGroundStaysAtRest) {
+    monolithic::RunSettings s;
+    s.stopTime_s = 1.0;
+    const monolithic::RunResult r = model(3.0, 0.0).run(s);
+    // Started exactly at static equilibrium: no settling transient, a_w = 0 to solver accuracy.
+    EXPECT_LT(r.wkRms_m_s2, 1e-6);
+    EXPECT_LT(r.vdv_m_s1_75, 1e-5);
+}
+
+TEST(MonolithicModel, WeightedRmsConvergesWithTolerance) {
+    monolithic::RunSettings tight, loose;
+    loose.relativeTolerance = 1e-6;
+    loose.absoluteTolerance = 1e-9;
+    const monolithic::RideModel m = model(3.0, 0.3);
+    const double reference = m.run(tight).wkRms_m_s2;
+    const double fmuTolerance = m.run(loose).wkRms_m_s2;
+    ASSERT_GT(reference, 0.05);
+    // the FMUs' own solver tolerance is well inside the 0.5 % the co-simulation is allowed
+    EXPECT_NEAR(fmuTolerance, reference, 1e-3 * reference);
+}
+
+TEST(MonolithicModel, RefusesBadSettings) {
+    monolithic::RunSettings s;
+    s.relativeTolerance = 0.0;
+    EXPECT_THROW(model(3.0, 0.3).run(s), std::invalid_argument);
+    hsu::HsuParameters hp;
+    hp.preOrificeDiameter = -1e-3;
+    EXPECT_ANY_THROW(monolithic::RideModel(hp, vehicle::VehicleParameters{}));
+}
+
+struct Point {
+    double orifice_mm, groundVelocity_m_s;
+};
+void PrintTo(const Point& p, std::ostream* os) {
+    *os << p.orifice_mm << " mm, " << p.groundVelocity_m_s << " m/s";
+}
+
+class CosimAgainstMonolithic : public ::testing::TestWithParam<Point> {};
+
+// issue 7: the co-simulated weighted rms at the default communication step is within 0.5 % of
+// the monolithic one.
+TEST_P(CosimAgainstMonolithic, WeightedRmsWithinHalfAPercent) {
+    const auto dir = vehicleFmuDir();
+    if (!dir) {
+        GTEST_SKIP() << "hsu.fmu and hull.fmu not built in " << MONOLITHIC_TEST_FMU_DIR;
+    }
+    const Point p = GetParam();
+    const double reference = model(p.orifice_mm, p.groundVelocity_m_s).run().wkRms_m_s2;
+
+    const cosim::SystemStructure ssd = cosim::readSsd(MONOLITHIC_TEST_RIDE_SSD, {*dir});
+    cosim::FmuCache cache;
+    auto sink = std::make_shared<cosim::LogSink>(stderr, fmi2Warning);
+    cosim::Runner runner(ssd, cache, sink);
+    std::vector<cosim::Assignment> a = {
+        {"hull", "groundVelocityAmplitude", fmt::format("{}", p.groundVelocity_m_s)},
+        {"hull", "sweepDuration", fmt::format("{}", kSweepDuration_s)}};
+    for (int i = 1; i <= 6; ++i) {
+        a.push_back({fmt::format("hsu{}", i), "preOrificeDiameter",
+                     fmt::format("{}", p.orifice_mm * 1e-3)});
+    }
+    const cosim::RunSettings defaults;  // the default communication step and coupling
+    const cosim::RunMetrics m = runner.run(a, defaults);
+    ASSERT_GT(reference, 0.05);
+    EXPECT_NEAR(m.wkRms_m_s2, reference, 5e-3 * reference)
+        << "co-simulation " << m.wkRms_m_s2 << " vs monolithic " << reference << " m/s2 at "
+        << p.orifice_mm << " mm, " << p.groundVelocity_m_s << " m/s, step "
+        << defaults.algorithm.step_s << " s";
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Monolithic, CosimAgainstMonolithic,
+    ::testing::Values(Point{1.0, 0.5}, Point{8.0, 0.2}, Point{3.0, 0.3}, Point{5.0, 0.4}),
+    [](const auto& info) {
+        return fmt::format("dv1_{}mm_Vg_{}mm_s", static_cast<int>(info.param.orifice_mm),
+                           static_cast<int>(std::lround(info.param.groundVelocity_m_s * 1000)));
+    });
+
+}  // namespace
