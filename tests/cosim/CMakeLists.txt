@@ -34,6 +34,7 @@ target_compile_definitions(cosim_tests PRIVATE
     COSIM_TEST_NODOSTEP_SO="$<TARGET_FILE:cosim_test_nodostep>"
     COSIM_TEST_FMU_DIR="${HSU_FMU_DIR}"
     COSIM_TEST_RIDE_SSD="${PROJECT_SOURCE_DIR}/tools/cosim/ride.ssd"
+    COSIM_TEST_RIDE_SSP="${PROJECT_BINARY_DIR}/tools/cosim/ride.ssp"
     COSIM_TEST_PYTHON="${HSU_PYTHON}")
 gtest_discover_tests(cosim_tests DISCOVERY_TIMEOUT 60
     PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")

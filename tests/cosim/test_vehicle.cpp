@@ -172,5 +172,27 @@ TEST_F(CosimVehicle, CliSweepWritesTableOptimaAndFigure) {
     }
 }
 
+TEST_F(CosimVehicle, SspArchiveRunsExactlyLikeTheSsd) {
+    REQUIRE_VEHICLE_FMUS(dir);
+    if (!fs::is_regular_file(COSIM_TEST_RIDE_SSP)) {
+        GTEST_SKIP() << COSIM_TEST_RIDE_SSP << " not built (target ride_ssp)";
+    }
+    const LoadedSystem ssp = loadSystem(COSIM_TEST_RIDE_SSP, {});
+    ASSERT_TRUE(ssp.unpacked);
+    EXPECT_EQ(ssp.structure.find("hsu4")->resolvedSource,
+              ssp.unpacked->path() / "resources" / "hsu.fmu");
+    const LoadedSystem ssd = loadSystem(COSIM_TEST_RIDE_SSD, {*dir});
+    RunSettings settings;
+    settings.stopTime_s = 0.3;
+    FmuCache cache;
+    Runner a(ssp.structure, cache, sink_);
+    Runner b(ssd.structure, cache, sink_);
+    const RunMetrics ma = a.run({}, settings);
+    const RunMetrics mb = b.run({}, settings);
+    EXPECT_GT(ma.wkRms_m_s2, 0.0);
+    EXPECT_EQ(ma.wkRms_m_s2, mb.wkRms_m_s2);
+    EXPECT_EQ(ma.finalOutputs, mb.finalOutputs);
+}
+
 }  // namespace
 }  // namespace cosim::test
