@@ -190,10 +190,7 @@ TEST(HsuFmuBadValue, TunableRefusedDuringTheRun) {
     Hsu hsu;
     initWheel(hsu, 0.17);
     ASSERT_EQ(hsu.step(0.0, 1e-3), fmi2OK);
-    fmi2Status s = hsu.setReal("preOrificeDiameter", 0.5);
-    if (s == fmi2OK)
-        s = hsu.step(1e-3, 1e-3);
-    EXPECT_EQ(s, fmi2Error);
+    EXPECT_EQ(hsu.setReal("preOrificeDiameter", 0.5), fmi2Error);  // larger than the bore
     EXPECT_TRUE(hsu.sink.contains("preOrificeDiameter")) << hsu.sink.all();
 }
 

@@ -384,6 +384,10 @@ fmi2Status Instance::setReal(const fmi2ValueReference vr[], std::size_t nvr,
             status = fmi2Warning;
         }
     }
+    // A tunable parameter changed during the simulation is checked by the model now, so that a
+    // bad value is refused by this call (and changes nothing), not by the next fmi2DoStep.
+    std::vector<Values::Slot> before;
+    bool tunableChanged = false;
     for (std::size_t k = 0; k < nvr; ++k) {
         const Variable& v = *values_.find(vr[k]);
         const std::size_t i = values_.indexOf(v);
@@ -393,6 +397,9 @@ fmi2Status Instance::setReal(const fmi2ValueReference vr[], std::size_t nvr,
                 if (!sameWithinRounding(value[k], values_.extrapolated(i, time_)))
                     needReinit_ = true;
             } else if (value[k] != s.real) {
+                if (!tunableChanged)
+                    before = values_.slots();
+                tunableChanged = true;
                 needReinit_ = needConfigure_ = true;  // tunable parameter
             }
         } else if (v.causality != Causality::Input) {
@@ -403,6 +410,16 @@ fmi2Status Instance::setReal(const fmi2ValueReference vr[], std::size_t nvr,
     }
     if (nvr > 0)
         outputsValid_ = false;
+    if (tunableChanged) {
+        try {
+            ensureConfigured();
+        } catch (...) {
+            values_.slots() = std::move(before);  // back to the accepted values
+            needConfigure_ = true;
+            ensureConfigured();
+            throw;
+        }
+    }
     return status;
 }
 
