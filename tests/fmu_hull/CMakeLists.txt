@@ -9,6 +9,12 @@ target_compile_definitions(fmu_hull_tests PRIVATE
 add_dependencies(fmu_hull_tests hull_fmu_fmu)
 gtest_discover_tests(fmu_hull_tests DISCOVERY_TIMEOUT 60)
 
+# In a sanitizer build (HSU_SANITIZE) the FMU depends on the shared sanitizer runtimes, which
+# neither a plain Python nor the static-linking check accepts: those two tests are left out.
+if(HSU_SANITIZE)
+    return()
+endif()
+
 # FMPy: validate the archive, and simulate it with constant wheel forces equal to the static load.
 add_test(NAME FmuHull.FmpyValidateAndSimulateAtRest
     COMMAND ${HSU_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/fmpy_check.py
