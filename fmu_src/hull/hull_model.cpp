@@ -244,6 +244,38 @@ class HullFmuModel final : public fmu::Model {
         v.setReal(vr::sweepFrequency, sweepActive() ? sweep_->frequency(t - startTime_) : 0.0);
     }
 
+    // Exact first derivatives of the kinematic outputs (flagged providesOutputDerivative).
+    double outputDerivative(const fmu::Values& v, double t, std::span<const double> x,
+                            fmu::ValueReference ref) override {
+        const Evaluation e = evaluate(v, t, x);
+        const auto& d = e.hull.derivative;
+        const auto& l = hull_->parameters().stationPosition;
+        for (std::size_t i = 0; i < kStations; ++i) {
+            if (ref == vr::wheelTravel + i) {
+                return e.travel.rate[i];
+            }
+            if (ref == vr::wheelTravelRate + i) {  // d²δ_i/dt² = z̈_ui − (z̈_s + l_i·θ̈)
+                return d.wheelRate[i] - (d.heaveRate + l[i] * d.pitchRate);
+            }
+            if (ref == vr::wheelPosition + i) {
+                return e.state.wheelRate[i];
+            }
+        }
+        switch (ref) {
+            case vr::heave:
+                return e.state.heaveRate;
+            case vr::pitch:
+                return e.state.pitchRate;
+            case vr::heaveRate:
+                return d.heaveRate;
+            case vr::pitchRate:
+                return d.pitchRate;
+            default:
+                throw fmu::Error("hull: no analytic derivative for value reference " +
+                                 std::to_string(ref));
+        }
+    }
+
     void stepCompleted(fmu::Values& v, double t, std::span<double> x) override {
         if (t < hull_->parameters().rmsStartTime) {
             return;

@@ -20,6 +20,7 @@ struct RealSpec {
     std::string displayUnit = "";
     std::optional<double> min = std::nullopt;
     std::optional<double> max = std::nullopt;
+    bool analyticDerivative = false;  // output: the model gives its time derivative
 };
 
 Variable input(std::string name, ValueReference vr, double start, const RealSpec& s) {
@@ -44,6 +45,7 @@ Variable output(std::string name, ValueReference vr, const RealSpec& s) {
     v.unit = s.unit;
     v.displayUnit = s.displayUnit;
     v.description = s.description;
+    v.providesOutputDerivative = s.analyticDerivative;
     return v;
 }
 
@@ -117,14 +119,18 @@ ModelInfo makeInfo() {
     const PerStation perStation[] = {
         {"wheelTravel",
          wheelTravel,
-         {"m", "wheel travel δ_i = δ_s + z_ui − (z_s + l_i·θ), 0 at full rebound, bump +", "mm"}},
-        {"wheelTravelRate", wheelTravelRate, {"m/s", "dδ_i/dt"}},
+         {"m", "wheel travel δ_i = δ_s + z_ui − (z_s + l_i·θ), 0 at full rebound, bump +", "mm",
+          std::nullopt, std::nullopt, true}},
+        {"wheelTravelRate",
+         wheelTravelRate,
+         {"m/s", "dδ_i/dt", "", std::nullopt, std::nullopt, true}},
         {"groundHeight", groundHeight, {"m", "terrain height", "mm"}},
         {"groundRate", groundRate, {"m/s", "terrain rate"}},
         {"trackForce", trackForce, {"N", "ground force on the road wheel (0 while lifted off)"}},
         {"wheelPosition",
          wheelPosition,
-         {"m", "road-wheel displacement z_ui from static equilibrium", "mm"}},
+         {"m", "road-wheel displacement z_ui from static equilibrium", "mm", std::nullopt,
+          std::nullopt, true}},
         {"wheelAcceleration", wheelAcceleration, {"m/s2", "road-wheel acceleration"}},
     };
     for (const auto& p : perStation) {
@@ -133,11 +139,16 @@ ModelInfo makeInfo() {
         }
     }
 
-    vars.push_back(output("heave", heave, {"m", "hull bounce z_s from static equilibrium", "mm"}));
+    vars.push_back(output(
+        "heave", heave,
+        {"m", "hull bounce z_s from static equilibrium", "mm", std::nullopt, std::nullopt, true}));
+    vars.push_back(output("pitch", pitch,
+                          {"rad", "hull pitch θ from static equilibrium, nose up +", "",
+                           std::nullopt, std::nullopt, true}));
     vars.push_back(
-        output("pitch", pitch, {"rad", "hull pitch θ from static equilibrium, nose up +"}));
-    vars.push_back(output("heaveRate", heaveRate, {"m/s", "dz_s/dt"}));
-    vars.push_back(output("pitchRate", pitchRate, {"rad/s", "dθ/dt"}));
+        output("heaveRate", heaveRate, {"m/s", "dz_s/dt", "", std::nullopt, std::nullopt, true}));
+    vars.push_back(
+        output("pitchRate", pitchRate, {"rad/s", "dθ/dt", "", std::nullopt, std::nullopt, true}));
     vars.push_back(
         output("heaveAcceleration", heaveAcceleration, {"m/s2", "hull bounce acceleration"}));
     vars.push_back(

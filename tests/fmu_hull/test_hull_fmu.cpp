@@ -290,6 +290,29 @@ TEST(FmuHull, ResetRepeatsTheRun) {
     EXPECT_EQ(snapshotOutputs(h), first);
 }
 
+TEST(FmuHull, OutputDerivativesAreTheKinematicRates) {
+    Hull h;
+    ASSERT_EQ(h.setReal("groundVelocityAmplitude", 0.5), fmi2OK);
+    h.initialise();
+    ASSERT_EQ(h.setReal("wheelForce[2]", kStaticForce - 4000.0), fmi2OK);
+    drive(h, 0.0, 1.3, 0.01);
+    EXPECT_NE(h.real("heaveRate"), 0.0);
+    EXPECT_DOUBLE_EQ(h.realDerivative("heave"), h.real("heaveRate"));
+    EXPECT_DOUBLE_EQ(h.realDerivative("pitch"), h.real("pitchRate"));
+    EXPECT_DOUBLE_EQ(h.realDerivative("heaveRate"), h.real("heaveAcceleration"));
+    EXPECT_DOUBLE_EQ(h.realDerivative("pitchRate"), h.real("pitchAcceleration"));
+    for (int i = 1; i <= kStations; ++i) {
+        EXPECT_DOUBLE_EQ(h.realDerivative(stationName("wheelTravel", i)),
+                         h.real(stationName("wheelTravelRate", i)));
+        // d²δ_i/dt² = z̈_ui − (z̈_s + l_i·θ̈)
+        const double expected =
+            h.real(stationName("wheelAcceleration", i)) -
+            (h.real("heaveAcceleration") + kL[i - 1] * h.real("pitchAcceleration"));
+        EXPECT_NEAR(h.realDerivative(stationName("wheelTravelRate", i)), expected,
+                    1e-12 * (1.0 + std::abs(expected)));
+    }
+}
+
 // ---- stops and lift-off ----------------------------------------------------------------------
 
 TEST(FmuHull, StopContactsCountedWhenTheHullFalls) {
