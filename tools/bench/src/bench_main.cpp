@@ -1,0 +1,573 @@
+// hsu-bench: the performance figures of issue 7, measured in one run on one machine and printed
+// as ratios with the absolute times beside them. Every ratio compares runs made in this process
+// (or its children) one after the other, interleaved and repeated; the minimum of the repeats is
+// used, which is the most stable statistic on a shared machine.
+//
+//   hsu-bench [--duration T] [--repeat N] [--python-duration T] [--sweep-duration T] ...
+// See --help; tools/bench/README.md lists the targets.
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <CLI/CLI.hpp>
+
+#include "call_timer.hpp"
+#include "cosim/run.hpp"
+#include "cosim/ssd.hpp"
+#include "monolithic/ride_model.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+double secondsSince(Clock::time_point t0) {
+    return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// CPU time of this process, s: on a loaded machine the steadier measure of single-thread work.
+double processCpu_s() {
+    timespec ts{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+struct Options {
+    fs::path fmuDir = HSU_BENCH_FMU_DIR;
+    fs::path ssd = HSU_BENCH_RIDE_SSD;
+    fs::path cosimExe = HSU_BENCH_COSIM_EXE;
+    std::string python = HSU_BENCH_PYTHON;
+    fs::path crosscheckDir = HSU_BENCH_CROSSCHECK_DIR;
+    double duration_s = 10.0;       // simulated time of the single-point comparisons
+    int repeat = 3;                 // repeats of each timed run (minimum taken)
+    double pythonDuration_s = 2.0;  // simulated time of the FMPy / libcosim comparisons
+    double sweepDuration_s = 1.0;   // per point, in the 60-point memory sweep
+    double orifice_mm = 3.0;
+    double groundVelocity_m_s = 0.3;
+    std::vector<double> steps_ms = {0.25, 0.5, 1.0, 2.0, 4.0};
+    bool skipPython = false;
+    bool skipSweep = false;
+};
+
+// ---- one point, three ways ----
+
+std::vector<cosim::Assignment> pointAssignments(double orifice_mm, double velocity_m_s,
+                                                double duration_s) {
+    std::vector<cosim::Assignment> a = {
+        {"hull", "groundVelocityAmplitude", fmt::format("{}", velocity_m_s)},
+        {"hull", "sweepDuration", fmt::format("{}", duration_s)}};
+    for (int i = 1; i <= 6; ++i) {
+        a.push_back(
+            {fmt::format("hsu{}", i), "preOrificeDiameter", fmt::format("{}", orifice_mm * 1e-3)});
+    }
+    return a;
+}
+
+monolithic::RideModel monolithicModel(double orifice_mm, double velocity_m_s, double duration_s) {
+    hsu::HsuParameters hp;
+    hp.preOrificeDiameter = orifice_mm * 1e-3;
+    vehicle::VehicleParameters vp;
+    vp.groundVelocityAmplitude = velocity_m_s;
+    vp.sweepDuration = duration_s;
+    return monolithic::RideModel(hp, vp);
+}
+
+struct Timed {
+    double value = 0.0;  // weighted rms, m/s2
+    double best_s = 1e300, worst_s = 0.0, bestCpu_s = 1e300;
+    void add(double v, double wall, double cpu) {
+        value = v;
+        best_s = std::min(best_s, wall);
+        worst_s = std::max(worst_s, wall);
+        bestCpu_s = std::min(bestCpu_s, cpu);
+    }
+};
+
+class Bench {
+  public:
+    explicit Bench(const Options& o)
+        : o_(o),
+          structure_(cosim::readSsd(o.ssd, {o.fmuDir})),
+          sink_(std::make_shared<cosim::LogSink>(stderr, fmi2Warning)) {}
+
+    cosim::RunMetrics cosimRun(cosim::FmuCache& cache, double step_s, double duration_s,
+                               double orifice_mm, double velocity_m_s) {
+        cosim::Runner runner(structure_, cache, sink_);
+        cosim::RunSettings s;
+        s.algorithm.step_s = step_s;
+        return runner.run(pointAssignments(orifice_mm, velocity_m_s, duration_s), s);
+    }
+
+    void run() {
+        printHeader();
+        accuracyAndSpeed();
+        stepTable();
+        masterOverhead();
+        threads();
+        scaling();
+        if (!o_.skipSweep) {
+            sweepMemory();
+        }
+        if (!o_.skipPython) {
+            otherMasters();
+        }
+        printSummary();
+    }
+
+  private:
+    struct Row {
+        std::string name, measured, absolute, target;
+        bool met;
+    };
+
+    void printHeader() {
+        std::array<double, 3> load{};
+        getloadavg(load.data(), 3);
+        char host[256] = {};
+        gethostname(host, sizeof host - 1);
+        std::string cpu = "?";
+        std::ifstream info("/proc/cpuinfo");
+        for (std::string line; std::getline(info, line);) {
+            if (line.rfind("model name", 0) == 0) {
+                cpu = line.substr(line.find(':') + 2);
+                break;
+            }
+        }
+        const auto now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+        char date[64];
+        std::strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
+        std::printf("hsu-bench  %s  host %s\ncpu: %s, %ld logical cores, load average %.2f\n", date,
+                    host, cpu.c_str(), sysconf(_SC_NPROCESSORS_ONLN), load[0]);
+        std::printf(
+            "point: dv1 = %g mm, V_g = %g m/s; %g s sweep (0.1 -> 30 Hz log); %d repeats, "
+            "minimum wall time used\n\n",
+            o_.orifice_mm, o_.groundVelocity_m_s, o_.duration_s, o_.repeat);
+        std::fflush(stdout);
+    }
+
+    // co-simulation / monolithic wall time at equal accuracy
+    void accuracyAndSpeed() {
+        std::printf("== co-simulation vs monolithic (one point) ==\n");
+        const monolithic::RideModel m =
+            monolithicModel(o_.orifice_mm, o_.groundVelocity_m_s, o_.duration_s);
+        const auto ref = m.run();  // tight tolerance
+        reference_ = ref.wkRms_m_s2;
+        std::printf("monolithic reference (rtol 1e-9): a_w = %.6f m/s2, %ld steps, %.2f s\n",
+                    ref.wkRms_m_s2, ref.steps, ref.wall_s);
+        monolithic::RunSettings fmuTol;
+        fmuTol.relativeTolerance = 1e-6;
+        fmuTol.absoluteTolerance = 1e-9;
+        Timed mono, co;
+        cosim::FmuCache cache;
+        for (int r = 0; r < o_.repeat; ++r) {
+            double cpu0 = processCpu_s();
+            const auto mr = m.run(fmuTol);
+            mono.add(mr.wkRms_m_s2, mr.wall_s, processCpu_s() - cpu0);
+            cpu0 = processCpu_s();
+            const auto cr =
+                cosimRun(cache, 1e-3, o_.duration_s, o_.orifice_mm, o_.groundVelocity_m_s);
+            co.add(cr.wkRms_m_s2, cr.wall_s, processCpu_s() - cpu0);
+        }
+        const double monoErr = std::fabs(mono.value / reference_ - 1.0);
+        const double coErr = std::fabs(co.value / reference_ - 1.0);
+        std::printf(
+            "monolithic rtol 1e-6:  a_w = %.6f (%.3f %% off), wall %.3f s (worst %.3f s), "
+            "cpu %.3f s\n",
+            mono.value, 100 * monoErr, mono.best_s, mono.worst_s, mono.bestCpu_s);
+        std::printf(
+            "co-simulation 1 ms:    a_w = %.6f (%.3f %% off), wall %.3f s (worst %.3f s), "
+            "cpu %.3f s\n\n",
+            co.value, 100 * coErr, co.best_s, co.worst_s, co.bestCpu_s);
+        const double ratio = co.best_s / mono.best_s;
+        rows_.push_back({"co-simulation / monolithic wall time", fmt::format("{:.2f}", ratio),
+                         fmt::format("{:.3f} s / {:.3f} s (errors {:.3f} %, {:.3f} %); cpu "
+                                     "ratio {:.2f}",
+                                     co.best_s, mono.best_s, 100 * coErr, 100 * monoErr,
+                                     co.bestCpu_s / mono.bestCpu_s),
+                         "<= 2.0", ratio <= 2.0 && coErr < 5e-3 && monoErr < 5e-3});
+    }
+
+    // communication step -> rms error vs monolithic -> wall time
+    void stepTable() {
+        std::printf("== communication step (%g s sweep, dv1 %g mm, V_g %g m/s) ==\n", o_.duration_s,
+                    o_.orifice_mm, o_.groundVelocity_m_s);
+        std::printf(
+            "| step (ms) | a_w (m/s2) | error vs monolithic | wall (s) |\n"
+            "|---|---|---|---|\n");
+        cosim::FmuCache cache;
+        for (const double h_ms : o_.steps_ms) {
+            try {
+                const auto r = cosimRun(cache, h_ms * 1e-3, o_.duration_s, o_.orifice_mm,
+                                        o_.groundVelocity_m_s);
+                std::printf("| %g | %.6f | %+.3f %% | %.3f |\n", h_ms, r.wkRms_m_s2,
+                            100 * (r.wkRms_m_s2 / reference_ - 1.0), r.wall_s);
+            } catch (const std::exception& e) {
+                std::printf("| %g | failed: %s | | |\n", h_ms, e.what());
+            }
+            std::fflush(stdout);
+        }
+        std::printf("\n");
+    }
+
+    // share of wall time outside fmi2DoStep / fmi2SetReal / fmi2GetReal
+    void masterOverhead() {
+        std::printf("== master overhead (instrumented fmi2* calls, 1 thread) ==\n");
+        cosim::FmuCache cache;
+        bench::CallStats stats;
+        for (const auto& c : structure_.components) {
+            const auto fmu = cache.get(c.resolvedSource);
+            if (std::find(instrumented_.begin(), instrumented_.end(), fmu.get()) ==
+                instrumented_.end()) {
+                bench::instrument(*fmu, stats);
+                instrumented_.push_back(fmu.get());
+            }
+        }
+        double wall = 1e300;
+        std::array<double, bench::kCallKinds> inside{};
+        std::array<std::int64_t, bench::kCallKinds> calls{};
+        for (int r = 0; r < o_.repeat; ++r) {
+            stats.reset();
+            const auto m =
+                cosimRun(cache, 1e-3, o_.duration_s, o_.orifice_mm, o_.groundVelocity_m_s);
+            if (m.wall_s < wall) {
+                wall = m.wall_s;
+                for (std::size_t k = 0; k < bench::kCallKinds; ++k) {
+                    inside[k] = stats.seconds(static_cast<bench::Call>(k));
+                    calls[k] = stats.count(static_cast<bench::Call>(k));
+                }
+            }
+        }
+        double all = 0.0;
+        std::int64_t allCalls = 0;
+        for (std::size_t k = 0; k < bench::kCallKinds; ++k) {
+            std::printf("  %-30s %9lld calls %8.3f s  %5.1f %%\n",
+                        std::string(bench::callName(static_cast<bench::Call>(k))).c_str(),
+                        static_cast<long long>(calls[k]), inside[k], 100 * inside[k] / wall);
+            all += inside[k];
+            allCalls += calls[k];
+        }
+        const double core = inside[0] + inside[1] + inside[2];
+        const double clock = bench::clockPairCost_s();
+        const double outsideCore = 1.0 - core / wall;
+        const double outsideAll = 1.0 - all / wall;
+        std::printf(
+            "  wall %.3f s; outside DoStep/SetReal/GetReal %.2f %%, outside every fmi2 "
+            "call %.2f %% (timing itself: %.0f ns per call, %.2f %% of wall)\n\n",
+            wall, 100 * outsideCore, 100 * outsideAll, 1e9 * clock,
+            100 * clock * static_cast<double>(allCalls) / wall);
+        rows_.push_back({"master overhead (outside DoStep/SetReal/GetReal)",
+                         fmt::format("{:.2f} %", 100 * outsideCore),
+                         fmt::format("{:.3f} s of {:.3f} s; outside every fmi2 call {:.2f} %",
+                                     wall * outsideCore, wall, 100 * outsideAll),
+                         "< 5 %", outsideCore < 0.05});
+    }
+
+    std::vector<std::vector<cosim::Assignment>> points(std::size_t n, double duration_s) {
+        std::vector<std::vector<cosim::Assignment>> p;
+        const std::array<double, 4> velocities = {0.2, 0.3, 0.4, 0.5};
+        for (std::size_t i = 0; i < n; ++i) {
+            const double d = 1.0 + 0.5 * static_cast<double>((i / velocities.size()) % 15);
+            p.push_back(pointAssignments(d, velocities[i % velocities.size()], duration_s));
+        }
+        return p;
+    }
+
+    double sweepWall(std::size_t n, std::size_t threads, double duration_s) {
+        cosim::FmuCache cache;
+        cosim::RunSettings s;
+        const auto t0 = Clock::now();
+        const auto outcomes =
+            cosim::runSweep(structure_, cache, sink_, s, points(n, duration_s), threads);
+        const double wall = secondsSince(t0);
+        for (const auto& out : outcomes) {
+            if (!out.ok) {
+                throw std::runtime_error("sweep point failed: " + out.error);
+            }
+        }
+        return wall;
+    }
+
+    // sweep speed-up on 2 threads vs 1
+    void threads() {
+        std::printf("== sweep on 2 threads vs 1 (4 points of %g s) ==\n", o_.duration_s / 2);
+        double one = 1e300, two = 1e300;
+        for (int r = 0; r < o_.repeat; ++r) {
+            one = std::min(one, sweepWall(4, 1, o_.duration_s / 2));
+            two = std::min(two, sweepWall(4, 2, o_.duration_s / 2));
+        }
+        std::array<double, 3> load{};
+        getloadavg(load.data(), 3);
+        const double speedup = one / two;
+        std::printf(
+            "  1 thread %.3f s, 2 threads %.3f s: speed-up %.2f (load average now %.2f "
+            "on %ld cores)\n\n",
+            one, two, speedup, load[0], sysconf(_SC_NPROCESSORS_ONLN));
+        rows_.push_back({"sweep speed-up, 2 threads vs 1", fmt::format("{:.2f}", speedup),
+                         fmt::format("{:.3f} s / {:.3f} s, load {:.1f}", one, two, load[0]),
+                         ">= 1.8", speedup >= 1.8});
+    }
+
+    // wall time against simulated duration and number of points: log-log slope
+    static double slope(const std::vector<double>& x, const std::vector<double>& y) {
+        double mx = 0, my = 0;
+        for (std::size_t i = 0; i < x.size(); ++i) {
+            mx += std::log(x[i]) / static_cast<double>(x.size());
+            my += std::log(y[i]) / static_cast<double>(x.size());
+        }
+        double sxy = 0, sxx = 0;
+        for (std::size_t i = 0; i < x.size(); ++i) {
+            sxy += (std::log(x[i]) - mx) * (std::log(y[i]) - my);
+            sxx += (std::log(x[i]) - mx) * (std::log(x[i]) - mx);
+        }
+        return sxy / sxx;
+    }
+
+    void scaling() {
+        std::printf("== scaling (1 thread) ==\n");
+        const double base = o_.duration_s / 4;
+        std::vector<double> durations = {base, 2 * base, 4 * base}, dWall;
+        cosim::FmuCache cache;
+        for (const double d : durations) {
+            double best = 1e300;
+            for (int r = 0; r < o_.repeat; ++r) {
+                best = std::min(
+                    best, cosimRun(cache, 1e-3, d, o_.orifice_mm, o_.groundVelocity_m_s).wall_s);
+            }
+            dWall.push_back(best);
+            std::printf("  duration %6.2f s: %.3f s\n", d, best);
+        }
+        std::vector<double> counts = {1, 2, 4}, nWall;
+        for (const double n : counts) {
+            double best = 1e300;
+            for (int r = 0; r < o_.repeat; ++r) {
+                best = std::min(best, sweepWall(static_cast<std::size_t>(n), 1, base));
+            }
+            nWall.push_back(best);
+            std::printf("  %g points of %.2f s: %.3f s\n", n, base, best);
+        }
+        const double eT = slope(durations, dWall), eN = slope(counts, nWall);
+        std::printf("  wall ~ duration^%.3f, ~ points^%.3f\n\n", eT, eN);
+        rows_.push_back({"wall time vs simulated duration (exponent)", fmt::format("{:.3f}", eT),
+                         fmt::format("{:.2f} -> {:.2f} s for {:g} -> {:g} s", dWall.front(),
+                                     dWall.back(), durations.front(), durations.back()),
+                         "1 (linear)", std::fabs(eT - 1.0) < 0.1});
+        rows_.push_back(
+            {"wall time vs number of points (exponent)", fmt::format("{:.3f}", eN),
+             fmt::format("{:.2f} -> {:.2f} s for 1 -> 4 points", nWall.front(), nWall.back()),
+             "1 (linear)", std::fabs(eN - 1.0) < 0.1});
+    }
+
+    // peak resident memory of the 60-point sweep (hsu-cosim sweep as a child process)
+    void sweepMemory() {
+        std::printf(
+            "== 60-point sweep (hsu-cosim sweep, 15 orifices x 4 velocities, %g s each) "
+            "==\n",
+            o_.sweepDuration_s);
+        const fs::path out = fs::temp_directory_path() / fmt::format("hsu-bench-{}", getpid());
+        const std::vector<std::string> args = {
+            o_.cosimExe.string(),
+            "sweep",
+            o_.ssd.string(),
+            "--fmu-dir",
+            o_.fmuDir.string(),
+            "--set",
+            fmt::format("hull.sweepDuration={}", o_.sweepDuration_s),
+            "--threads",
+            "2",
+            "--no-plot",
+            "--out",
+            out.string()};
+        const auto t0 = Clock::now();
+        rusage usage{};
+        const int status = spawn(args, "/dev/null", &usage);
+        const double wall = secondsSince(t0);
+        fs::remove_all(out);
+        if (status != 0) {
+            std::printf("  hsu-cosim sweep failed (exit %d)\n\n", status);
+            rows_.push_back({"peak RSS, 60-point sweep", "failed", "", "report", false});
+            return;
+        }
+        const double rss_MB = static_cast<double>(usage.ru_maxrss) / 1024.0;
+        std::printf("  wall %.2f s, peak RSS %.1f MB\n\n", wall, rss_MB);
+        rows_.push_back({"peak RSS, 60-point sweep (2 threads)", fmt::format("{:.1f} MB", rss_MB),
+                         fmt::format("{:.2f} s wall, {:g} s per point", wall, o_.sweepDuration_s),
+                         "report", true});
+    }
+
+    // runs a child process, stdout to `stdoutFile`; returns its exit status
+    static int spawn(const std::vector<std::string>& args, const std::string& stdoutFile,
+                     rusage* usage) {
+        const pid_t pid = fork();
+        if (pid < 0) {
+            throw std::runtime_error("fork failed");
+        }
+        if (pid == 0) {
+            std::vector<char*> argv;
+            for (const auto& a : args) {
+                argv.push_back(const_cast<char*>(a.c_str()));
+            }
+            argv.push_back(nullptr);
+            if (std::freopen(stdoutFile.c_str(), "w", stdout) == nullptr) {
+                _exit(126);
+            }
+            execv(argv[0], argv.data());
+            _exit(127);
+        }
+        int status = 0;
+        wait4(pid, &status, 0, usage);
+        return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
+    }
+
+    // a crosscheck script's JSON "wall_time_s" and "driverWeightedRms"
+    std::optional<std::pair<double, double>> script(const std::string& name,
+                                                    std::vector<std::string> extra) {
+        const fs::path file = o_.crosscheckDir / name;
+        if (!fs::is_regular_file(file) || !fs::exists(o_.python)) {
+            std::printf("  %s or %s missing: skipped\n", file.c_str(), o_.python.c_str());
+            return std::nullopt;
+        }
+        const fs::path json =
+            fs::temp_directory_path() / fmt::format("hsu-bench-{}-{}.json", getpid(), name);
+        std::vector<std::string> args = {o_.python, file.string()};
+        args.insert(args.end(), extra.begin(), extra.end());
+        rusage usage{};
+        const int status = spawn(args, json.string(), &usage);
+        std::ifstream in(json);
+        std::stringstream text;
+        text << in.rdbuf();
+        fs::remove(json);
+        if (status != 0) {
+            std::printf("  %s exited with %d (77: libcosimpy/FMU missing)\n", name.c_str(), status);
+            return std::nullopt;
+        }
+        auto number = [&](const std::string& key) {
+            const std::string s = text.str();
+            const auto at = s.find("\"" + key + "\":");
+            if (at == std::string::npos) {
+                throw std::runtime_error(name + " printed no " + key + ": " + s);
+            }
+            return std::stod(s.substr(at + key.size() + 3));
+        };
+        return std::make_pair(number("wall_time_s"), number("driverWeightedRms"));
+    }
+
+    // the project's master vs FMPy's FMU2Slave loop and vs libcosim, same FMUs and step
+    void otherMasters() {
+        const double T = o_.pythonDuration_s;
+        std::printf("== other masters (%g s, 1 ms, 1 thread) ==\n", T);
+        cosim::FmuCache cache;
+        double ours = 1e300, oursRms = 0;
+        for (int r = 0; r < o_.repeat; ++r) {
+            const auto m = cosimRun(cache, 1e-3, T, o_.orifice_mm, o_.groundVelocity_m_s);
+            ours = std::min(ours, m.wall_s);
+            oursRms = m.wkRms_m_s2;
+        }
+        std::printf("  hsu-cosim (in process): %.3f s, a_w %.6f\n", ours, oursRms);
+        const std::vector<std::string> common = {"--step",
+                                                 "0.001",
+                                                 "--stop-time",
+                                                 fmt::format("{}", T),
+                                                 "--set",
+                                                 fmt::format("hull.sweepDuration={}", T),
+                                                 "--orifice-mm",
+                                                 fmt::format("{}", o_.orifice_mm),
+                                                 "--ground-velocity",
+                                                 fmt::format("{}", o_.groundVelocity_m_s),
+                                                 "--ssd",
+                                                 o_.ssd.string()};
+        std::vector<std::string> fmpyArgs = {"--hsu", (o_.fmuDir / "hsu.fmu").string(), "--hull",
+                                             (o_.fmuDir / "hull.fmu").string()};
+        fmpyArgs.insert(fmpyArgs.end(), common.begin(), common.end());
+        if (const auto py = script("fmpy_vehicle.py", fmpyArgs)) {
+            const double ratio = py->first / ours;
+            std::printf("  FMPy FMU2Slave loop:     %.3f s, a_w %.6f -> %.1fx slower\n", py->first,
+                        py->second, ratio);
+            rows_.push_back({"FMPy loop / hsu-cosim wall time", fmt::format("{:.1f}", ratio),
+                             fmt::format("{:.2f} s / {:.3f} s", py->first, ours), ">= 3",
+                             ratio >= 3.0});
+        } else {
+            rows_.push_back({"FMPy loop / hsu-cosim wall time", "not run", "", ">= 3", false});
+        }
+        std::vector<std::string> lcArgs = {"--fmu-dir", o_.fmuDir.string()};
+        lcArgs.insert(lcArgs.end(), common.begin(), common.end());
+        if (const auto lc = script("libcosim_ride.py", lcArgs)) {
+            const double ratio = lc->first / ours;
+            std::printf("  libcosim (libcosimpy):   %.3f s, a_w %.6f -> ratio %.2f\n", lc->first,
+                        lc->second, ratio);
+            rows_.push_back({"libcosim / hsu-cosim wall time", fmt::format("{:.2f}", ratio),
+                             fmt::format("{:.3f} s / {:.3f} s", lc->first, ours), "> 1 (aim 1.5)",
+                             ratio > 1.0});
+        } else {
+            rows_.push_back({"libcosim / hsu-cosim wall time", "not run", "", "> 1", false});
+        }
+        std::printf("\n");
+    }
+
+    void printSummary() {
+        std::printf(
+            "== summary ==\n| measure | measured | absolute | target | met |\n"
+            "|---|---|---|---|---|\n");
+        for (const auto& r : rows_) {
+            std::printf("| %s | %s | %s | %s | %s |\n", r.name.c_str(), r.measured.c_str(),
+                        r.absolute.c_str(), r.target.c_str(), r.met ? "yes" : "NO");
+        }
+    }
+
+    Options o_;
+    cosim::SystemStructure structure_;
+    std::shared_ptr<cosim::LogSink> sink_;
+    std::vector<Row> rows_;
+    std::vector<const cosim::Fmu*> instrumented_;
+    double reference_ = 0.0;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"hsu-bench: co-simulation performance ratios (issue 7)"};
+    Options o;
+    app.add_option("--fmu-dir", o.fmuDir, "folder with hsu.fmu and hull.fmu");
+    app.add_option("--ssd", o.ssd, "system structure (default tools/cosim/ride.ssd)");
+    app.add_option("--cosim", o.cosimExe, "hsu-cosim executable (60-point sweep)");
+    app.add_option("--python", o.python, "Python with fmpy and libcosimpy");
+    app.add_option("--crosscheck-dir", o.crosscheckDir,
+                   "folder of fmpy_vehicle.py and libcosim_ride.py");
+    app.add_option("--duration", o.duration_s, "simulated s of the one-point runs (default 10)");
+    app.add_option("--repeat", o.repeat, "repeats per timing (default 3)")
+        ->check(CLI::PositiveNumber);
+    app.add_option("--python-duration", o.pythonDuration_s,
+                   "simulated s of the FMPy/libcosim comparison (default 2)");
+    app.add_option("--sweep-duration", o.sweepDuration_s,
+                   "simulated s per point of the 60-point sweep (default 1)");
+    app.add_option("--orifice-mm", o.orifice_mm, "dv1 of the one-point runs (default 3)");
+    app.add_option("--ground-velocity", o.groundVelocity_m_s, "V_g of the one-point runs (0.3)");
+    app.add_option("--steps-ms", o.steps_ms, "communication steps of the step table, ms");
+    app.add_flag("--skip-python", o.skipPython, "no FMPy / libcosim comparison");
+    app.add_flag("--skip-sweep", o.skipSweep, "no 60-point sweep");
+    CLI11_PARSE(app, argc, argv);
+    try {
+        Bench(o).run();
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "hsu-bench: %s\n", e.what());
+        return 1;
+    }
+    return 0;
+}

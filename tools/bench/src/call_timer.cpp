@@ -1,0 +1,145 @@
+#include "call_timer.hpp"
+
+#include <chrono>
+#include <stdexcept>
+
+namespace bench {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+class Scope {
+  public:
+    Scope(CallStats* stats, Call c) : stats_(stats), call_(c), start_(Clock::now()) {}
+    ~Scope() {
+        const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - start_);
+        stats_->ns[CallStats::idx(call_)].fetch_add(ns.count(), std::memory_order_relaxed);
+        stats_->calls[CallStats::idx(call_)].fetch_add(1, std::memory_order_relaxed);
+    }
+    Scope(const Scope&) = delete;
+    Scope& operator=(const Scope&) = delete;
+
+  private:
+    CallStats* stats_;
+    Call call_;
+    Clock::time_point start_;
+};
+
+template <int K>
+struct Hooks {
+    static inline cosim::Fmi2Api original{};
+    static inline CallStats* stats = nullptr;
+
+    static fmi2Status doStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolean b) {
+        Scope s(stats, Call::doStep);
+        return original.doStep(c, t, h, b);
+    }
+    static fmi2Status setReal(fmi2Component c, const fmi2ValueReference vr[], size_t n,
+                              const fmi2Real v[]) {
+        Scope s(stats, Call::setReal);
+        return original.setReal(c, vr, n, v);
+    }
+    static fmi2Status getReal(fmi2Component c, const fmi2ValueReference vr[], size_t n,
+                              fmi2Real v[]) {
+        Scope s(stats, Call::getReal);
+        return original.getReal(c, vr, n, v);
+    }
+    static fmi2Status setInputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t n,
+                                          const fmi2Integer o[], const fmi2Real v[]) {
+        Scope s(stats, Call::setRealInputDerivatives);
+        return original.setRealInputDerivatives(c, vr, n, o, v);
+    }
+    static fmi2Status getOutputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t n,
+                                           const fmi2Integer o[], fmi2Real v[]) {
+        Scope s(stats, Call::getRealOutputDerivatives);
+        return original.getRealOutputDerivatives(c, vr, n, o, v);
+    }
+    static fmi2Status getInteger(fmi2Component c, const fmi2ValueReference vr[], size_t n,
+                                 fmi2Integer v[]) {
+        Scope s(stats, Call::other);
+        return original.getInteger(c, vr, n, v);
+    }
+    static fmi2Status getBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t n,
+                                 fmi2Boolean v[]) {
+        Scope s(stats, Call::other);
+        return original.getBoolean(c, vr, n, v);
+    }
+
+    static void install(cosim::Fmi2Api& api, CallStats& s) {
+        original = api;
+        stats = &s;
+        api.doStep = &doStep;
+        api.setReal = &setReal;
+        api.getReal = &getReal;
+        api.setRealInputDerivatives = &setInputDerivatives;
+        api.getRealOutputDerivatives = &getOutputDerivatives;
+        api.getInteger = &getInteger;
+        api.getBoolean = &getBoolean;
+    }
+};
+
+std::atomic<int> nextSlot{0};
+
+}  // namespace
+
+std::string_view callName(Call c) {
+    switch (c) {
+        case Call::doStep:
+            return "fmi2DoStep";
+        case Call::setReal:
+            return "fmi2SetReal";
+        case Call::getReal:
+            return "fmi2GetReal";
+        case Call::setRealInputDerivatives:
+            return "fmi2SetRealInputDerivatives";
+        case Call::getRealOutputDerivatives:
+            return "fmi2GetRealOutputDerivatives";
+        default:
+            return "fmi2Get/SetInteger/Boolean";
+    }
+}
+
+void CallStats::reset() {
+    for (auto& v : ns) {
+        v = 0;
+    }
+    for (auto& v : calls) {
+        v = 0;
+    }
+}
+
+void instrument(const cosim::Fmu& fmu, CallStats& stats) {
+    // The Fmu object itself is not const (Fmu::load creates it); only the cache hands it out
+    // as const. Its api table is read at every call, so swapping the pointers times them all.
+    auto& api = const_cast<cosim::Fmi2Api&>(fmu.api());
+    switch (nextSlot++) {
+        case 0:
+            Hooks<0>::install(api, stats);
+            break;
+        case 1:
+            Hooks<1>::install(api, stats);
+            break;
+        case 2:
+            Hooks<2>::install(api, stats);
+            break;
+        case 3:
+            Hooks<3>::install(api, stats);
+            break;
+        default:
+            throw std::runtime_error("bench::instrument: more than 4 FMUs");
+    }
+}
+
+double clockPairCost_s() {
+    constexpr int n = 200000;
+    const auto start = Clock::now();
+    Clock::rep sink = 0;
+    for (int i = 0; i < n; ++i) {
+        sink += (Clock::now() - Clock::now()).count();
+    }
+    const double total = std::chrono::duration<double>(Clock::now() - start).count();
+    return sink == 12345 ? 0.0 : total / n;  // (use the sum so the loop is not removed)
+}
+
+}  // namespace bench

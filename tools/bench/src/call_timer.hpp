@@ -1,0 +1,47 @@
+// Wall time spent inside an FMU's fmi2* functions, measured by swapping the function pointers a
+// loaded cosim::Fmu resolved with dlsym for timing wrappers. Benchmark instrumentation only:
+// the wrappers are plain C function pointers without a context argument, so each of the
+// (at most kSlots) instrumented FMUs gets its own set of static wrappers.
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <string_view>
+
+#include "cosim/fmu.hpp"
+
+namespace bench {
+
+enum class Call : std::size_t {
+    doStep,
+    setReal,
+    getReal,
+    setRealInputDerivatives,
+    getRealOutputDerivatives,
+    other,  ///< Integer/Boolean get and set
+    count
+};
+inline constexpr std::size_t kCallKinds = static_cast<std::size_t>(Call::count);
+std::string_view callName(Call c);
+
+/// Accumulated nanoseconds and call counts per kind (relaxed atomics: threads may share it).
+struct CallStats {
+    std::array<std::atomic<std::int64_t>, kCallKinds> ns{};
+    std::array<std::atomic<std::int64_t>, kCallKinds> calls{};
+
+    void reset();
+    double seconds(Call c) const { return 1e-9 * static_cast<double>(ns[idx(c)].load()); }
+    std::int64_t count(Call c) const { return calls[idx(c)].load(); }
+    static constexpr std::size_t idx(Call c) { return static_cast<std::size_t>(c); }
+};
+
+/// Replaces the timed fmi2* pointers of `fmu` (loaded, not yet instantiated or in use) with
+/// wrappers adding to `stats`. Throws std::runtime_error after kSlots FMUs.
+void instrument(const cosim::Fmu& fmu, CallStats& stats);
+inline constexpr int kSlots = 4;
+
+/// Cost of one steady_clock::now() pair, s (to judge the instrumentation's own share).
+double clockPairCost_s();
+
+}  // namespace bench
