@@ -7,7 +7,9 @@
 #include <string>
 
 #include "fmi2_loader.hpp"
+#ifdef HSU_TEST_MASS_DIR
 #include "fmus/test_fmus.hpp"
+#endif
 
 namespace harness {
 
@@ -18,6 +20,7 @@ struct LoadedFmu {
     std::string resourceUri() const { return "file://" + dir + "/resources"; }
 };
 
+#ifdef HSU_TEST_MASS_DIR  // the test FMUs of tests/fmu_common
 inline LoadedFmu& mass() {
     static LoadedFmu f{HSU_TEST_MASS_DIR, fmi2test::readGuid(HSU_TEST_MASS_DIR),
                        std::make_unique<fmi2test::Library>(std::string(HSU_TEST_MASS_DIR) +
@@ -31,6 +34,7 @@ inline LoadedFmu& spring() {
                                                            "/binaries/linux64/spring.so")};
     return f;
 }
+#endif
 
 class Instance {
   public:
