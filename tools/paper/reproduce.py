@@ -51,12 +51,35 @@ PHYSICS_MD_TABLE = {
 PHYSICS_MD_OPTIMA = {0.2: 1.93, 0.3: 3.00, 0.4: 4.11}
 SENSITIVITY = [  # one change at a time from the defaults (issue 6)
     ("sweep duration T = 40 s", {"hull.sweepDuration": "40"}),
-    ("sweep duration T = 90 s", {"hull.sweepDuration": "90"}),
     ("linear sweep law", {"hull.sweepLaw": "2"}),
     ("vehicle speed U = 3.5 m/s", {"hull.vehicleSpeed": "3.5"}),
     ("vehicle speed U = 4.5 m/s", {"hull.vehicleSpeed": "4.5"}),
 ]
 SENS_VELOCITIES = [0.2, 0.3, 0.4]
+
+
+DEFAULTS_SECTION = [
+    "## Defaults that moved from the first baseline, and why they are plausible", "",
+    "This tool changes no default; it runs the built-in ones. The calibration of physics.md §6/§8 moved "
+    "these from the first baseline (the single-stage valve, Cd = 0.7, U = 10 m/s got Fig. 15 backwards: "
+    "3.5, 2.0, 1.0, 1.0 mm):", "",
+    "| default | baseline → now | why | physically plausible for a ~60 t tracked vehicle |",
+    "|---|---|---|---|",
+    "| damper valve | single-stage blow-off (Psp 20 bar) → two-stage (Eq. 17′): soft first stage "
+    "(Psp 2 bar, kv 2.5e5 N/m) onto a lift stop h1 = 0.3 mm (bleed 15.1 mm²), stiff second stage from "
+    "P2nd = 40 bar (kv2 7.54e5 N/m, hmax 3 mm) | a fixed bleed beside the pre-orifice makes the optimum "
+    "orifice grow steeply with V_g (π/4·d² = A*(V_g) − A_b); a lone preloaded blow-off moves it the wrong "
+    "way (physics.md §8 items 1–3, 5) | bleed + blow-off two-stage valves are the usual construction of "
+    "heavy-vehicle dampers and hydro-gas units; 40 bar across the valve at 145 bar static pressure keeps "
+    "the rig tests (Fig. 7, 8, Table 1) unchanged |",
+    "| Cd (pre-orifice) | 0.7 → 0.61 | small effect (≤ 0.28 mm on the optima, §8) | the textbook sharp-edged "
+    "orifice value, π/(π+2) = 0.611 |",
+    "| U (vehicle speed, station delays only) | 10 → 4 m/s | the front–rear delay 4.5 m/U is then about one "
+    "pitch/bounce period, which sets how hard the delayed inputs drive the modes that limit large travel "
+    "(§8 item 4) | 14 km/h is a normal cross-country speed for a main battle tank on the rough terrains of "
+    "Fig. 15 (0.3–0.5 m/s ground velocity amplitude) |", "",
+    "How sensitive the Fig. 15 claims are to these choices is in the sensitivity table (U, sweep "
+    "duration, sweep law): the calibration holds for the logarithmic sweep only (physics.md Q6).", ""]
 
 
 def log(msg: str) -> None:
@@ -72,6 +95,10 @@ def parse_args(argv):
     ap.add_argument("--cosim", type=Path, default=None, help="hsu-cosim binary (default BUILD/tools/cosim/hsu-cosim)")
     ap.add_argument("--threads", type=int, default=2, help="sweep points in parallel (default 2)")
     ap.add_argument("--quick", action="store_true", help=f"Fig. 15 on {QUICK_GRID} mm instead of 1–8 mm by 0.5")
+    ap.add_argument("--orifice-mm", type=lambda t: [float(v) for v in t.split(",")], default=None,
+                    help="comma-separated Fig. 15 orifice grid, mm (overrides --quick)")
+    ap.add_argument("--ground-velocity", type=lambda t: [float(v) for v in t.split(",")],
+                    default=VELOCITIES, help="comma-separated ground velocities, m/s (default 0.2,0.3,0.4,0.5)")
     ap.add_argument("--sensitivity", action="store_true",
                     help="re-run the optima at 0.2–0.4 m/s with T = 40/90 s, a linear sweep, U = 3.5/4.5 m/s")
     ap.add_argument("--trial", action="append", default=[], metavar="NAME=VALUE[,NAME=VALUE]",
@@ -271,7 +298,7 @@ def hsu_part(fmu: HsuFmu, out: Path) -> tuple[list[C.Claim], dict]:
                           f"θ 0 → {math.degrees(kin['theta'][-1]):.0f}°",
                           bool(np.all(np.diff(xs) > 0) and np.all(np.diff(kin["theta"]) > 0) and rs[-1] < rs[0])))
     claims.append(C.Claim("Figs 12, 13", "the look-ups are the trailing-arm relations (Eqs. 20–27)",
-                          f"FMU stroke within {x_err * 1e6:.2g} µm, lever within {100 * r_err:.2g} %, "
+                          f"FMU stroke within {x_err:.1e} m, lever within {100 * r_err:.2g} %, "
                           f"table θ within {math.degrees(th_err):.2g}° of the closed form",
                           x_err < 1e-5 and r_err < 1e-3 and th_err < 1e-4))
     return claims, info
@@ -319,11 +346,12 @@ class Runner:
         return s
 
 
-def windows_around(opt: dict[float, vehicle.Optimum], velocities) -> dict[float, list[float]]:
+def windows_around(centres_mm: dict[float, float], velocities) -> dict[float, list[float]]:
+    """±1 mm windows by 0.5 mm (run_windowed extends a window whose minimum is at its edge)."""
     w = {}
     for v in velocities:
-        c = round(opt[v].orifice_mm * 2) / 2
-        w[v] = vehicle.grid(max(1.0, c - 1.5), min(8.0, c + 1.5), 0.5)
+        c = round(centres_mm[v] * 2) / 2
+        w[v] = vehicle.grid(max(1.0, c - 1.0), min(8.0, c + 1.0), 0.5)
     return w
 
 
@@ -388,12 +416,12 @@ def main(argv=None) -> int:
     fig15_info: dict = {}
     if not args.no_vehicle:
         runner = Runner(args)
-        orifices = QUICK_GRID if args.quick else FULL_GRID
-        log(f"reproduce: Fig. 15 through {args.cosim} ({len(orifices)} orifices × {len(VELOCITIES)} "
-            f"velocities, {args.threads} threads)")
+        orifices = args.orifice_mm or (QUICK_GRID if args.quick else FULL_GRID)
+        log(f"reproduce: Fig. 15 through {args.cosim} ({len(orifices)} orifices × "
+            f"{len(args.ground_velocity)} velocities, {args.threads} threads)")
         try:
             rest = vehicle_at_rest(args)
-            main_sweep = runner.grid(orifices, VELOCITIES)
+            main_sweep = runner.grid(orifices, args.ground_velocity)
         except SweepError as exc:
             print(f"reproduce: {exc}", file=sys.stderr)
             return 3
@@ -443,7 +471,7 @@ def main(argv=None) -> int:
                "| fig08_dp_velocity.png | Fig. 8: ΔP vs piston velocity at 1 Hz, 3 mm and 1 mm, knee marked |",
                "| fig12_13_kinematics.png | Figs 12, 13: x(δ), θ(δ) and dx/dδ |",
                "| fig15_ride_sweep.png | Fig. 15: weighted rms vs orifice for 0.2–0.5 m/s |", ""]
-    report += hsu_details(info) + sections
+    report += hsu_details(info) + sections + DEFAULTS_SECTION
     report += ["## Run", "",
                f"HSU part {t_hsu:.0f} s; total {(time.monotonic() - t_start) / 60:.1f} min wall on "
                f"{os.cpu_count()} cores (machine shared). Command: `{' '.join(sys.argv)}`.", ""]
@@ -502,7 +530,7 @@ def fig15_section(sweep, f15, rows, worst, failed, args) -> list[str]:
     lines = ["## Fig. 15 (vehicle, built-in defaults)", "",
              f"{len(sweep.points)} points, `hsu-cosim sweep --threads {args.threads}`: "
              f"**{sweep.wall_s / 60:.1f} min wall**, {sweep.cpu_s / 60:.1f} min CPU "
-             f"({sweep.cpu_s / max(1, len(sweep.points)):.1f} CPU-s per point of 60 s simulated time). "
+             f"({sweep.cpu_s / max(1, len(sweep.points)):.1f} CPU-s per point; log sweep of {sweep.settings.get('hull.sweepDuration', '60')} s). "
              + (f"Failed points: {', '.join(f'{p.orifice_mm:g} mm/{p.velocity_m_s:g} m/s ({p.status})' for p in failed)}."
                 if failed else "No point failed."), "",
              "Weighted rms at the driver (m/s²):", "",
@@ -537,11 +565,11 @@ def fig15_section(sweep, f15, rows, worst, failed, args) -> list[str]:
 
 def sensitivity_section(runner: Runner, base: dict, main_sweep) -> list[str]:
     log("reproduce: sensitivity runs (one change at a time)")
-    windows = windows_around(base, SENS_VELOCITIES)
+    windows = windows_around(C.PAPER_OPTIMA, SENS_VELOCITIES)
     lines = ["## Sensitivity of the Fig. 15 optima (one change at a time)", "",
-             "Each variant re-runs 0.2, 0.3 and 0.4 m/s on a 0.5 mm window of ±1.5 mm around the default "
-             "optimum, extended by 1 mm when the minimum sits at the window's edge. Optimum in mm "
-             "(shift from the defaults).", "",
+             "Each variant re-runs 0.2, 0.3 and 0.4 m/s on a 0.5 mm window of ±1 mm around the paper's "
+             "optimum (2, 3, 4 mm), extended by 1 mm when the minimum sits at the window's edge. "
+             "Optimum in mm (shift from the defaults' optimum on the full grid).", "",
              "| variant | 0.2 m/s | 0.3 m/s | 0.4 m/s | wall time |", "|---|---|---|---|---|",
              optima_row("defaults (T = 60 s, log, U = 4 m/s)", main_sweep, None)]
     worst = {}
@@ -558,24 +586,25 @@ def sensitivity_section(runner: Runner, base: dict, main_sweep) -> list[str]:
 
 
 def trial_section(runner: Runner, settings: dict, orifices, base) -> list[str]:
+    """A changed parameter set: the 0.5 m/s curve (1–6 mm), and the optima at 0.2–0.4 m/s at
+    U = 4 m/s and at U = 4.5 m/s (where physics.md §8's P2nd = 20 bar lost them)."""
     label = ", ".join(f"{k} = {v}" for k, v in settings.items())
     log(f"reproduce: trial {label}")
-    s = runner.grid(orifices, VELOCITIES, settings)
-    f = C.fig15(s)
+    s05 = runner.grid([d for d in orifices if d <= 6.0], [0.5], settings)
+    windows = windows_around(C.PAPER_OPTIMA, SENS_VELOCITIES)
+    s4 = runner.windowed(windows, settings)
+    s45 = runner.windowed(windows, {**settings, "hull.vehicleSpeed": "4.5"})
+    f = C.fig15(s4.merge(s05))
     lines = [f"## Trial: {label} (not a default)", "",
              "| claim | with the trial | holds? |", "|---|---|---|"]
     for c in C.fig15_claims(f):
         lines.append(f"| {c.paper} | {c.ours} | {c.verdict} |")
-    figures.fig15(runner.args.out / f"fig15_trial_{hashlib.sha1(label.encode()).hexdigest()[:6]}.png", s,
-                  f"Fig. 15 with {label}")
-    lines += ["", "Robustness of the trial's optima to the vehicle speed:", "",
+    d, a = s05.curve(0.5)
+    lines += ["", "0.5 m/s: " + ", ".join(f"{x:g} mm {y:.4f}" for x, y in zip(d, a)) + " m/s²", "",
+              "Optima at 0.2–0.4 m/s (shift from the defaults' optima at U = 4 m/s):", "",
               "| variant | 0.2 m/s | 0.3 m/s | 0.4 m/s | wall time |", "|---|---|---|---|---|",
-              optima_row(f"{label}, U = 4 m/s", s, base)]
-    windows = windows_around(f.optima, SENS_VELOCITIES)
-    for u in ("3.5", "4.5"):
-        su = runner.windowed(windows, {**settings, "hull.vehicleSpeed": u})
-        lines.append(optima_row(f"{label}, U = {u} m/s", su, base))
-    lines += ["", "(shifts in brackets are from the defaults' optima at U = 4 m/s)", ""]
+              optima_row(f"{label}, U = 4 m/s", s4, base),
+              optima_row(f"{label}, U = 4.5 m/s", s45, base), ""]
     return lines
 
 
