@@ -194,8 +194,23 @@ class Bench {
             mono.value, 100 * monoErr, mono.best_s, mono.worst_s, mono.bestCpu_s);
         std::printf(
             "co-simulation 1 ms:    a_w = %.6f (%.3f %% off), wall %.3f s (worst %.3f s), "
-            "cpu %.3f s\n\n",
+            "cpu %.3f s\n",
             co.value, 100 * coErr, co.best_s, co.worst_s, co.bestCpu_s);
+        // the loosest monolithic tolerance still inside 0.5 %, for the record
+        for (const double rtol : {1e-4, 1e-5}) {
+            monolithic::RunSettings loose;
+            loose.relativeTolerance = rtol;
+            loose.absoluteTolerance = rtol * 1e-3;
+            try {
+                const auto lr = m.run(loose);
+                std::printf("monolithic rtol %.0e:  a_w = %.6f (%.3f %% off), wall %.3f s\n", rtol,
+                            lr.wkRms_m_s2, 100 * std::fabs(lr.wkRms_m_s2 / reference_ - 1.0),
+                            lr.wall_s);
+            } catch (const std::exception& e) {
+                std::printf("monolithic rtol %.0e: failed: %s\n", rtol, e.what());
+            }
+        }
+        std::printf("\n");
         const double ratio = co.best_s / mono.best_s;
         rows_.push_back({"co-simulation / monolithic wall time", fmt::format("{:.2f}", ratio),
                          fmt::format("{:.3f} s / {:.3f} s (errors {:.3f} %, {:.3f} %); cpu "
