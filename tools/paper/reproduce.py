@@ -49,13 +49,18 @@ PHYSICS_MD_TABLE = {
     5: (0.3110, 0.4345, 0.5540, 0.6793), 6: (0.3514, 0.4798, 0.6115, 0.7449),
     8: (0.4994, 0.6630, 0.8452, 0.9535)}
 PHYSICS_MD_OPTIMA = {0.2: 1.93, 0.3: 3.00, 0.4: 4.11}
-SENSITIVITY = [  # one change at a time from the defaults (issue 6)
-    ("sweep duration T = 40 s", {"hull.sweepDuration": "40"}),
-    ("linear sweep law", {"hull.sweepLaw": "2"}),
-    ("vehicle speed U = 3.5 m/s", {"hull.vehicleSpeed": "3.5"}),
-    ("vehicle speed U = 4.5 m/s", {"hull.vehicleSpeed": "4.5"}),
-]
 SENS_VELOCITIES = [0.2, 0.3, 0.4]
+# One change at a time from the defaults (issue 6): (name, --set settings, windows per velocity).
+# None: ±1 mm by 0.5 mm around the paper's optima (2, 3, 4 mm); a window whose minimum is at its
+# edge is extended by 1 mm. The shorter sweep uses the guard test's grid; the linear sweep, whose
+# optima move up by about 3 mm (physics.md §8), a 1 mm grid from 3 mm. T = 90 s and U = 4.5 m/s
+# are left out to keep --sensitivity near 30 min of a shared 2-core machine.
+SENSITIVITY = [
+    ("sweep duration T = 25 s", {"hull.sweepDuration": "25"},
+     {0.2: [1.0, 2.0, 3.0, 4.0, 6.0], 0.4: [1.0, 2.0, 3.0, 4.0, 6.0]}),
+    ("linear sweep law", {"hull.sweepLaw": "2"}, {v: [3.0, 4.0, 5.0, 6.0, 7.0, 8.0] for v in SENS_VELOCITIES}),
+    ("vehicle speed U = 3.5 m/s", {"hull.vehicleSpeed": "3.5"}, None),
+]
 
 
 DEFAULTS_SECTION = [
@@ -335,13 +340,16 @@ class Runner:
         vehicle.save(s, path)
         return s
 
-    def windowed(self, windows: dict[float, list[float]], settings) -> vehicle.Sweep:
-        path = self._key("win", {str(k): v for k, v in windows.items()}, settings)
+    def windowed(self, windows: dict[float, list[float]], settings, step_mm: float = 0.5) -> vehicle.Sweep:
+        spec = {str(k): v for k, v in windows.items()}
+        if step_mm != 0.5:
+            spec["step"] = step_mm
+        path = self._key("win", spec, settings)
         if self.args.reuse and path.is_file():
             log(f"  reusing {path.name}")
             return vehicle.load(path)
         s = vehicle.run_windowed(self.args.cosim, path.with_suffix(""), windows,
-                                 threads=self.args.threads, settings=settings, log=log)
+                                 threads=self.args.threads, settings=settings, step_mm=step_mm, log=log)
         vehicle.save(s, path)
         return s
 
@@ -382,7 +390,8 @@ def claims_table(claims: list[C.Claim]) -> list[str]:
     return lines
 
 
-def optima_row(name: str, sweep: vehicle.Sweep, base: dict[float, vehicle.Optimum] | None) -> str:
+def optima_row(name: str, sweep: vehicle.Sweep, base: dict[float, vehicle.Optimum] | None,
+               grid_text: str | None = None) -> str:
     opt = vehicle.optima(sweep)
     cells = []
     for v in SENS_VELOCITIES:
@@ -394,7 +403,8 @@ def optima_row(name: str, sweep: vehicle.Sweep, base: dict[float, vehicle.Optimu
         if base is not None and v in base:
             s += f" ({o.orifice_mm - base[v].orifice_mm:+.2f})"
         cells.append(s)
-    return f"| {name} | " + " | ".join(cells) + f" | {sweep.wall_s / 60:.1f} min |"
+    grid_cell = "" if grid_text is None else f"{grid_text} | "
+    return f"| {name} | {grid_cell}" + " | ".join(cells) + f" | {sweep.wall_s / 60:.1f} min |"
 
 
 def main(argv=None) -> int:
@@ -565,43 +575,60 @@ def fig15_section(sweep, f15, rows, worst, failed, args) -> list[str]:
 
 def sensitivity_section(runner: Runner, base: dict, main_sweep) -> list[str]:
     log("reproduce: sensitivity runs (one change at a time)")
-    windows = windows_around(C.PAPER_OPTIMA, SENS_VELOCITIES)
     lines = ["## Sensitivity of the Fig. 15 optima (one change at a time)", "",
-             "Each variant re-runs 0.2, 0.3 and 0.4 m/s on a 0.5 mm window of ±1 mm around the paper's "
-             "optimum (2, 3, 4 mm), extended by 1 mm when the minimum sits at the window's edge. "
+             "Each variant re-runs 0.2, 0.3 and 0.4 m/s on a window around the paper's optimum (±1 mm by "
+             "0.5 mm unless the grid is given), extended by 1 mm when the minimum sits at the window's edge. "
              "Optimum in mm (shift from the defaults' optimum on the full grid).", "",
-             "| variant | 0.2 m/s | 0.3 m/s | 0.4 m/s | wall time |", "|---|---|---|---|---|",
-             optima_row("defaults (T = 60 s, log, U = 4 m/s)", main_sweep, None)]
+             "| variant | grid | 0.2 m/s | 0.3 m/s | 0.4 m/s | wall time |", "|---|---|---|---|---|---|",
+             optima_row("defaults (T = 60 s, log, U = 4 m/s)", main_sweep, None, "full")]
     worst = {}
-    for name, settings in SENSITIVITY:
+    for name, settings, windows in SENSITIVITY:
         log(f"  {name}")
-        s = runner.windowed(windows, settings)
-        lines.append(optima_row(name, s, base))
+        if windows is None:
+            windows = windows_around(C.PAPER_OPTIMA, SENS_VELOCITIES)
+            s = runner.windowed(windows, settings)
+            grid_text = "±1 mm by 0.5"
+        elif name.startswith("sweep duration"):
+            s = runner.grid(windows[0.2], list(windows), settings)
+            grid_text = ", ".join(f"{d:g}" for d in windows[0.2]) + " mm"
+        else:
+            s = runner.windowed(windows, settings, step_mm=1.0)
+            grid_text = "1 mm steps from 3 mm"
+        lines.append(optima_row(name, s, base, grid_text))
         o = vehicle.optima(s)
-        worst[name] = max(abs(o[v].orifice_mm - base[v].orifice_mm) for v in SENS_VELOCITIES)
+        worst[name] = max(abs(o[v].orifice_mm - base[v].orifice_mm) for v in o if v in base)
     lines += ["", "Largest shift per variant: " + ", ".join(f"{k}: {v:.2f} mm" for k, v in worst.items())
-              + ". physics.md §8 (its implementation): T = 40/90 s ≤ 0.27 mm; U = 3.5: 2.63/3.40/4.17; "
-              "U = 4.5: 1.74/2.58/3.84; linear sweep: 5.06/5.71/6.13 mm.", ""]
+              + ". Not run here (time): T = 40/90 s and U = 4.5 m/s; physics.md §8 (its implementation) gives "
+              "T = 40/90 s ≤ 0.27 mm, U = 3.5: 2.63/3.40/4.17, U = 4.5: 1.74/2.58/3.84, linear sweep: "
+              "5.06/5.71/6.13 mm.", ""]
     return lines
 
 
 def trial_section(runner: Runner, settings: dict, orifices, base) -> list[str]:
-    """A changed parameter set: the 0.5 m/s curve (1–6 mm), and the optima at 0.2–0.4 m/s at
-    U = 4 m/s and at U = 4.5 m/s (where physics.md §8's P2nd = 20 bar lost them)."""
+    """A changed parameter set for the open claim (a flat small-orifice side at 0.5 m/s): the
+    0.5 m/s curve on 1–6 mm; only if it is flat, the optima at 0.2–0.4 m/s at U = 4 m/s and at
+    U = 4.5 m/s (where physics.md §8's P2nd = 20 bar lost them)."""
+    del orifices
     label = ", ".join(f"{k} = {v}" for k, v in settings.items())
     log(f"reproduce: trial {label}")
-    s05 = runner.grid([d for d in orifices if d <= 6.0], [0.5], settings)
+    s05 = runner.grid([1.0, 2.0, 3.0, 4.0, 5.0, 6.0], [0.5], settings)
+    d, a = s05.curve(0.5)
+    excess = float(a[0] / a.min() - 1)
+    lines = [f"## Trial: {label} (not a default)", "",
+             "0.5 m/s: " + ", ".join(f"{x:g} mm {y:.4f}" for x, y in zip(d, a)) + " m/s²; "
+             f"1 mm is {100 * excess:.1f} % above the minimum at {d[int(np.argmin(a))]:g} mm "
+             f"(defaults: see the Fig. 15 table; flat = within {100 * C.FLAT_TOL:g} %).", ""]
+    if excess > C.FLAT_TOL:
+        lines += ["Not flat: the optima at 0.2–0.4 m/s were not re-run with this trial.", ""]
+        return lines
     windows = windows_around(C.PAPER_OPTIMA, SENS_VELOCITIES)
     s4 = runner.windowed(windows, settings)
     s45 = runner.windowed(windows, {**settings, "hull.vehicleSpeed": "4.5"})
     f = C.fig15(s4.merge(s05))
-    lines = [f"## Trial: {label} (not a default)", "",
-             "| claim | with the trial | holds? |", "|---|---|---|"]
+    lines += ["| claim | with the trial | holds? |", "|---|---|---|"]
     for c in C.fig15_claims(f):
         lines.append(f"| {c.paper} | {c.ours} | {c.verdict} |")
-    d, a = s05.curve(0.5)
-    lines += ["", "0.5 m/s: " + ", ".join(f"{x:g} mm {y:.4f}" for x, y in zip(d, a)) + " m/s²", "",
-              "Optima at 0.2–0.4 m/s (shift from the defaults' optima at U = 4 m/s):", "",
+    lines += ["", "Optima at 0.2–0.4 m/s (shift from the defaults' optima at U = 4 m/s):", "",
               "| variant | 0.2 m/s | 0.3 m/s | 0.4 m/s | wall time |", "|---|---|---|---|---|",
               optima_row(f"{label}, U = 4 m/s", s4, base),
               optima_row(f"{label}, U = 4.5 m/s", s45, base), ""]
