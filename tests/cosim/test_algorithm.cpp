@@ -249,6 +249,21 @@ TEST_F(CosimAlgorithm, MissingVariableIsNamed) {
         EXPECT_NE(m.find("'force'"), std::string::npos) << m;
         EXPECT_NE(m.find("body"), std::string::npos) << m;
     }
+    // A parameter bound in another unit than the variable's is refused (no conversion).
+    {
+        std::string text = ssdText(p_);
+        const std::string from = "<ssv:Parameter name=\"mass\"><ssv:Real value=";
+        const auto at = text.find(from);
+        text.insert(text.find("/>", at), " unit=\"g\"");
+        writeText(box_->in("gram.ssd"), text);
+        System s(readSsd(box_->in("gram.ssd")), cache_, sink_);
+        try {
+            s.enterInitialization(0.0, 1.0, {});
+            ADD_FAILURE() << "a parameter in g was bound to a variable in kg";
+        } catch (const Error& e) {
+            EXPECT_NE(std::string(e.what()).find("'mass'"), std::string::npos) << e.what();
+        }
+    }
     // A connector the SSD declares with the wrong unit is refused too.
     writeText(
         box_->in("unit.ssd"),

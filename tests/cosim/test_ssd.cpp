@@ -111,6 +111,15 @@ TEST(CosimSsd, MalformedSystemsAreRefusedWithTheCulpritNamed) {
         "</ssd:ParameterValues></ssd:ParameterBinding></ssd:ParameterBindings>"
         "</ssd:Component></ssd:Elements>"));
     EXPECT_NE(e.find("'k'"), std::string::npos) << e;
+    e = errorOf(minimal(comp + "<ssd:Connections><ssd:Connection startElement=\"a\" "
+                               "startConnector=\"y\" endElement=\"b\" endConnector=\"u\">"
+                               "<ssc:LinearTransformation factor=\"-1\"/></ssd:Connection>"
+                               "</ssd:Connections>"));
+    EXPECT_NE(e.find("LinearTransformation"), std::string::npos) << e;
+    e =
+        errorOf(minimal("<ssd:Elements><ssd:Component name=\"a\" source=\"a.fmu\" "
+                        "implementation=\"ModelExchange\"/></ssd:Elements>"));
+    EXPECT_NE(e.find("ModelExchange"), std::string::npos) << e;
 }
 
 // ---- schema validation ----

@@ -177,6 +177,7 @@ void readParameterBindings(const xmlNode* element, SsdComponent& component,
                                 where, component.name, parameter.name, parameter.type));
             }
             parameter.value = required(typed, "value", where);
+            parameter.unit = xml::attribute(typed, "unit").value_or("");
             if (parameter.type == "Real" && !xml::toDouble(parameter.value)) {
                 throw Error(
                     fmt::format("{}: component '{}': parameter '{}' = \"{}\" is not a "
@@ -252,6 +253,13 @@ SystemStructure parseSsd(std::string_view text, std::string_view sourceName,
                             "(application/x-fmu-sharedlibrary) are supported",
                             where, c.name, *type));
         }
+        if (const auto impl = xml::attribute(e, "implementation");
+            impl && *impl != "any" && *impl != "CoSimulation") {
+            throw Error(
+                fmt::format("{}: component '{}' asks for implementation '{}': only "
+                            "CoSimulation is supported",
+                            where, c.name, *impl));
+        }
         c.source = required(e, "source", where);
         const fs::path relative(decodeUriPath(c.source, where));
         std::error_code ec;
@@ -283,6 +291,16 @@ SystemStructure parseSsd(std::string_view text, std::string_view sourceName,
         c.startConnector = required(k, "startConnector", where);
         c.endElement = xml::attribute(k, "endElement").value_or("");
         c.endConnector = required(k, "endConnector", where);
+        for (const xmlNode* t = k->children; t != nullptr; t = t->next) {
+            if (t->type == XML_ELEMENT_NODE && xml::name(t) != "ConnectionGeometry" &&
+                xml::name(t) != "Annotations") {
+                throw Error(
+                    fmt::format("{}: line {}: connection {}.{} -> {}.{}: <{}> (signal "
+                                "transformations) is not supported",
+                                where, t->line, c.startElement, c.startConnector, c.endElement,
+                                c.endConnector, xml::name(t)));
+            }
+        }
         for (const std::string* element : {&c.startElement, &c.endElement}) {
             if (element->empty()) {
                 throw Error(

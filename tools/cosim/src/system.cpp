@@ -236,6 +236,12 @@ void System::enterInitialization(double startTime_s, std::optional<double> stopT
                     "variable is {}",
                     structure_.file.string(), c.name, p.name, p.type, toString(v->type)));
             }
+            if (!p.unit.empty() && !v->unit.empty() && p.unit != v->unit) {
+                throw Error(
+                    fmt::format("{}: component '{}': parameter binding '{}' is in '{}' "
+                                "but the variable is in '{}' (no unit conversion)",
+                                structure_.file.string(), c.name, p.name, p.unit, v->unit));
+            }
             c.instance->setFromText(p.name, p.value);
         }
     }

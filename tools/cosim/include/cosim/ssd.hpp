@@ -29,6 +29,7 @@ struct SsdParameter {
     std::string name;
     std::string type;  ///< Real, Integer, Boolean, String, Enumeration
     std::string value;
+    std::string unit;  ///< unit attribute of an ssv:Real (must match the FMU's; no conversion)
 };
 
 struct SsdComponent {
