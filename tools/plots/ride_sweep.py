@@ -52,6 +52,8 @@ def main(argv=None):
 
     fig, ax = plt.subplots(figsize=(7.5, 5.0), dpi=130)
     markers = ["o", "s", "^", "D", "v", "P", "X"]
+    all_rms = [r for c in curves.values() for _, r in c]
+    span = max(all_rms) - min(all_rms) or 1.0
     for i, v in enumerate(sorted(curves)):
         d, rms = zip(*curves[v])
         line, = ax.plot(d, rms, marker=markers[i % len(markers)], markersize=4, linewidth=1.5,
@@ -63,8 +65,10 @@ def main(argv=None):
                     color=line.get_color(), markeredgecolor="black", zorder=5)
             note = "no minimum in range" if edge else f"optimum {o['pre_orifice_mm']:.2f} mm"
             right = o["pre_orifice_mm"] > 0.5 * (min(d) + max(d))
+            low = o["wk_rms_m_s2"] < min(r for c in curves.values() for _, r in c) + 0.05 * span
             ax.annotate(note, (o["pre_orifice_mm"], o["wk_rms_m_s2"]), textcoords="offset points",
-                        xytext=(-8 if right else 8, -14), ha="right" if right else "left",
+                        xytext=(-8 if right else 8, 10 if low else -14),
+                        ha="right" if right else "left",
                         fontsize=8, color=line.get_color())
     ax.set_xlabel("Damper orifice diameter, $d_{v1}$ (mm)")
     ax.set_ylabel("Weighted rms acceleration at the driver (m/s$^2$)")
