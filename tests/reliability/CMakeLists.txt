@@ -10,3 +10,28 @@ target_compile_definitions(reliability_tests PRIVATE
     HULL_FMU_DIR="$<TARGET_PROPERTY:hull_fmu,FMU_DIR>")
 add_dependencies(reliability_tests hsu_fmu_fmu hull_fmu_fmu)
 gtest_discover_tests(reliability_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+
+# valgrind memcheck: many instantiate / initialise / step / terminate / free cycles of each FMU;
+# any definite or possible leak, invalid read/write or uninitialised use fails (exit code 1).
+# The HSU parses its three look-up tables (20,000 CSV lines, ~100,000 allocations) at every
+# fmi2Instantiate, about 1.3 s per cycle under valgrind: it runs 40 cycles, the hull 1000.
+add_executable(reliability_memcheck memcheck_driver.cpp)
+target_include_directories(reliability_memcheck PRIVATE ${PROJECT_SOURCE_DIR}/tests/fmu_common)
+target_link_libraries(reliability_memcheck PRIVATE fmi2_api ${CMAKE_DL_LIBS})
+add_dependencies(reliability_memcheck hsu_fmu_fmu hull_fmu_fmu)
+find_program(HSU_VALGRIND valgrind)
+if(HSU_VALGRIND AND NOT HSU_SANITIZE)
+    set(memcheck ${HSU_VALGRIND} --error-exitcode=1 --leak-check=full
+        --errors-for-leak-kinds=definite,possible
+        --suppressions=${CMAKE_CURRENT_SOURCE_DIR}/valgrind.supp)
+    add_test(NAME Reliability.MemcheckHull1000Cycles
+        COMMAND ${memcheck} $<TARGET_FILE:reliability_memcheck>
+            $<TARGET_PROPERTY:hull_fmu,FMU_DIR> hull 1000 3)
+    add_test(NAME Reliability.MemcheckHsu40Cycles
+        COMMAND ${memcheck} $<TARGET_FILE:reliability_memcheck>
+            $<TARGET_PROPERTY:hsu_fmu,FMU_DIR> hsu 40 3)
+    set_tests_properties(Reliability.MemcheckHull1000Cycles Reliability.MemcheckHsu40Cycles
+        PROPERTIES TIMEOUT 300)
+elseif(NOT HSU_VALGRIND)
+    message(STATUS "valgrind not found: the Reliability.Memcheck tests are not added")
+endif()
