@@ -278,6 +278,20 @@ TEST_F(CosimAlgorithm, MissingVariableIsNamed) {
     }
 }
 
+TEST_F(CosimAlgorithm, MissingSourceFileNamesComponentAndWhereItLooked) {
+    fs::remove(box_->in("coupler.fmu"));
+    const auto ssd = readSsd(box_->in("two-mass.ssd"), {box_->root() / "elsewhere"});
+    try {
+        System s(ssd, cache_, sink_);
+        ADD_FAILURE() << "a missing FMU was accepted";
+    } catch (const Error& e) {
+        const std::string m = e.what();
+        EXPECT_NE(m.find("'coupler'"), std::string::npos) << m;
+        EXPECT_NE(m.find("'coupler.fmu'"), std::string::npos) << m;
+        EXPECT_NE(m.find("elsewhere"), std::string::npos) << m;
+    }
+}
+
 TEST_F(CosimAlgorithm, ResetAllowsAnIdenticalSecondRun) {
     const auto ssd = readSsd(box_->in("two-mass.ssd"));
     AlgorithmOptions o;

@@ -264,8 +264,10 @@ SystemStructure parseSsd(std::string_view text, std::string_view sourceName,
         const fs::path relative(decodeUriPath(c.source, where));
         std::error_code ec;
         fs::path candidate = relative.is_absolute() ? relative : baseDir / relative;
+        c.searched.push_back(candidate);
         if (!fs::is_regular_file(candidate, ec)) {
             for (const auto& dir : searchDirs) {
+                c.searched.push_back(dir / relative.filename());
                 if (fs::is_regular_file(dir / relative.filename(), ec)) {
                     candidate = dir / relative.filename();
                     break;

@@ -81,6 +81,18 @@ System::System(const SystemStructure& structure, FmuCache& cache, std::shared_pt
         Component c;
         c.name = def.name;
         c.definition = &def;
+        std::error_code ec;
+        if (!fs::is_regular_file(def.resolvedSource, ec)) {
+            std::string where;
+            for (const auto& p : def.searched) {
+                where += (where.empty() ? "" : ", ") + p.string();
+            }
+            throw Error(
+                fmt::format("{}: component '{}': source '{}' not found (looked for {}); "
+                            "build the FMUs or pass --fmu-dir",
+                            structure_.file.string(), def.name, def.source,
+                            where.empty() ? def.resolvedSource.string() : where));
+        }
         auto fmu = cache.get(def.resolvedSource);
         c.instance = std::make_unique<Instance>(std::move(fmu), def.name + nameSuffix, sink, false,
                                                 def.name);

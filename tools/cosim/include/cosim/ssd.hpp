@@ -34,8 +34,9 @@ struct SsdParameter {
 
 struct SsdComponent {
     std::string name;
-    std::string source;                    ///< the source attribute as written
-    std::filesystem::path resolvedSource;  ///< absolute file (see readSsd)
+    std::string source;                           ///< the source attribute as written
+    std::filesystem::path resolvedSource;         ///< absolute file (see readSsd)
+    std::vector<std::filesystem::path> searched;  ///< where the source was looked for
     std::vector<SsdConnector> connectors;
     std::vector<SsdParameter> parameters;  ///< in document order; later ones win
 };
