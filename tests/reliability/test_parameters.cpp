@@ -220,4 +220,55 @@ TEST(ReliabilityParameters, HullRealParameters) {
     checkRealParameters(hull(), legal, gaps);
 }
 
+// Integer parameters (the hull's terrainMode, sweepLaw: 1 or 2) out of range: refused by name.
+TEST(ReliabilityParameters, HullIntegerParameters) {
+    FmuUnderTest& f = hull();
+    const auto parameters = f.select("parameter", "Integer");
+    ASSERT_GE(parameters.size(), 2u);
+    for (const auto& p : parameters) {
+        for (const fmi2Integer value : {0, -1, 3, std::numeric_limits<fmi2Integer>::max(),
+                                        std::numeric_limits<fmi2Integer>::min()}) {
+            const std::string what = f.id + "." + p.name + " = " + std::to_string(value);
+            const Outcome o = tryParameter(f, what, [&p, value](harness::Instance& i) {
+                return i.lib().SetInteger(i.c, &p.vr, 1, &value);
+            });
+            EXPECT_NE(o.stage, Stage::Accepted) << what << "\n" << o.log;
+            EXPECT_TRUE(logNames(o.log, p.name)) << what << ":\n" << o.log;
+        }
+    }
+}
+
+// The HSU's valveCharacteristic (CSV text or a file name in resources/): paths that leave
+// resources/, missing files and malformed tables are refused at initialisation, by name.
+TEST(ReliabilityParameters, HsuValveCharacteristicStrings) {
+    FmuUnderTest& f = hsu();
+    const fmi2ValueReference vr = f.vr("valveCharacteristic");
+    const char* const bad[] = {"/etc/passwd",
+                               "../modelDescription.xml",
+                               "resources/../../x.csv",
+                               "no_such_file.csv",
+                               "deltaP [Pa],massFlow [kg/s]\n0,0\n",  // one point
+                               "deltaP [Pa],massFlow [kg/s]\n0,0\n1e5,nan\n",
+                               "deltaP [Pa],massFlow [kg/s]\n1e5,0.1\n0,0\n",  // decreasing
+                               "garbage,\n\x01\x02\xff"};
+    for (const char* value : bad) {
+        const std::string what = std::string("hsu.valveCharacteristic = ") + value;
+        const Outcome o = tryParameter(f, what, [vr, value](harness::Instance& i) {
+            return i.lib().SetString(i.c, &vr, 1, &value);
+        });
+        EXPECT_NE(o.stage, Stage::Accepted) << what << "\n" << o.log;
+        // the parameter's name, or (a file name) the file it named
+        EXPECT_TRUE(logNames(o.log, "valveCharacteristic") ||
+                    o.log.find(value) != std::string::npos)
+            << what << ":\n"
+            << o.log;
+    }
+    // NULL string pointer inside the array
+    const fmi2String null = nullptr;
+    const Outcome o = tryParameter(
+        f, "valveCharacteristic = NULL",
+        [vr, null](harness::Instance& i) { return i.lib().SetString(i.c, &vr, 1, &null); });
+    EXPECT_EQ(o.stage, Stage::RefusedAtSet) << o.log;
+}
+
 }  // namespace reliability
