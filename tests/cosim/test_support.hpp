@@ -2,6 +2,7 @@
 // descriptions, and sandbox folders.
 #pragma once
 
+#include <unistd.h>
 #include <zip.h>
 
 #include <cstdlib>
@@ -78,11 +79,15 @@ inline std::set<std::string> listTree(const fs::path& root) {
     return out;
 }
 
-/// A fresh folder under the build tree's test area, removed afterwards.
+/// A fresh folder under the system temporary folder, removed afterwards; TMPDIR points to its
+/// tmp/ while it lives, so the master's private folders land there.
 class Sandbox {
   public:
     explicit Sandbox(const std::string& name) {
-        root_ = fs::temp_directory_path() / ("cosim-test " + name + " %41");
+        // Unique per process (ctest runs tests in parallel); a space and "%41" in the path
+        // check that file URIs are percent-encoded.
+        root_ = fs::temp_directory_path() /
+                ("cosim-test " + name + " %41-" + std::to_string(::getpid()));
         fs::remove_all(root_);
         fs::create_directories(root_ / "tmp");
         fs::create_directories(root_ / "in");
