@@ -53,12 +53,13 @@ SENS_VELOCITIES = [0.2, 0.3, 0.4]
 # One change at a time from the defaults (issue 6): (name, --set settings, windows per velocity).
 # None: ±1 mm by 0.5 mm around the paper's optima (2, 3, 4 mm); a window whose minimum is at its
 # edge is extended by 1 mm. The shorter sweep uses the guard test's grid; the linear sweep, whose
-# optima move up by about 3 mm (physics.md §8), a 1 mm grid from 3 mm. T = 90 s and U = 4.5 m/s
-# are left out to keep --sensitivity near 30 min of a shared 2-core machine.
+# optima move up by about 3 mm (physics.md §8), a 1 mm grid from 3 mm at 0.2 and 0.4 m/s (its points
+# cost about twice a log sweep's). T = 90 s and U = 4.5 m/s are left out to keep --sensitivity
+# near 30 min of a shared 2-core machine.
 SENSITIVITY = [
     ("sweep duration T = 25 s", {"hull.sweepDuration": "25"},
      {0.2: [1.0, 2.0, 3.0, 4.0, 6.0], 0.4: [1.0, 2.0, 3.0, 4.0, 6.0]}),
-    ("linear sweep law", {"hull.sweepLaw": "2"}, {v: [3.0, 4.0, 5.0, 6.0, 7.0, 8.0] for v in SENS_VELOCITIES}),
+    ("linear sweep law", {"hull.sweepLaw": "2"}, {v: [3.0, 4.0, 5.0, 6.0, 7.0, 8.0] for v in (0.2, 0.4)}),
     ("vehicle speed U = 3.5 m/s", {"hull.vehicleSpeed": "3.5"}, None),
 ]
 
@@ -109,6 +110,8 @@ def parse_args(argv):
     ap.add_argument("--trial", action="append", default=[], metavar="NAME=VALUE[,NAME=VALUE]",
                     help="extra Fig. 15 grid with changed parameters (hsu-cosim --set names), and its "
                          "optima at U = 3.5 and 4.5 m/s; repeatable")
+    ap.add_argument("--trial-curve-only", action="store_true",
+                    help="for --trial, only the 0.5 m/s curve (skip the optima at 0.2–0.4 m/s)")
     ap.add_argument("--no-vehicle", action="store_true", help="skip Fig. 15 (HSU claims only)")
     ap.add_argument("--strict", action="store_true", help="exit 1 when a claim does not hold")
     ap.add_argument("--reuse", action="store_true",
@@ -341,17 +344,22 @@ class Runner:
         return s
 
     def windowed(self, windows: dict[float, list[float]], settings, step_mm: float = 0.5) -> vehicle.Sweep:
-        spec = {str(k): v for k, v in windows.items()}
-        if step_mm != 0.5:
-            spec["step"] = step_mm
-        path = self._key("win", spec, settings)
-        if self.args.reuse and path.is_file():
-            log(f"  reusing {path.name}")
-            return vehicle.load(path)
-        s = vehicle.run_windowed(self.args.cosim, path.with_suffix(""), windows,
-                                 threads=self.args.threads, settings=settings, step_mm=step_mm, log=log)
-        vehicle.save(s, path)
-        return s
+        """run_windowed, cached per velocity (a window's extensions included)."""
+        total: vehicle.Sweep | None = None
+        for v, window in windows.items():
+            path = self._key("win1", [v, window, step_mm], settings)
+            if self.args.reuse and path.is_file():
+                log(f"  reusing {path.name}")
+                s = vehicle.load(path)
+            else:
+                s = vehicle.run_windowed(self.args.cosim, path.with_suffix(""), {v: window},
+                                         threads=self.args.threads, settings=settings,
+                                         step_mm=step_mm, log=log)
+                vehicle.save(s, path)
+            total = s if total is None else total.merge(s)
+        assert total is not None
+        total.settings = dict(settings)
+        return total
 
 
 def windows_around(centres_mm: dict[float, float], velocities) -> dict[float, list[float]]:
@@ -457,7 +465,7 @@ def main(argv=None) -> int:
                          "implementation.", ""]
         for t in args.trial:
             settings = dict(kv.split("=", 1) for kv in t.split(","))
-            sections += trial_section(runner, settings, orifices, base)
+            sections += trial_section(runner, settings, orifices, base, args.trial_curve_only)
     else:
         sections += ["## Fig. 15", "", "**Not run** (`--no-vehicle`).", ""]
 
@@ -604,7 +612,7 @@ def sensitivity_section(runner: Runner, base: dict, main_sweep) -> list[str]:
     return lines
 
 
-def trial_section(runner: Runner, settings: dict, orifices, base) -> list[str]:
+def trial_section(runner: Runner, settings: dict, orifices, base, curve_only: bool) -> list[str]:
     """A changed parameter set for the open claim (a flat small-orifice side at 0.5 m/s): the
     0.5 m/s curve on 1–6 mm; only if it is flat, the optima at 0.2–0.4 m/s at U = 4 m/s and at
     U = 4.5 m/s (where physics.md §8's P2nd = 20 bar lost them)."""
@@ -620,6 +628,10 @@ def trial_section(runner: Runner, settings: dict, orifices, base) -> list[str]:
              f"(defaults: see the Fig. 15 table; flat = within {100 * C.FLAT_TOL:g} %).", ""]
     if excess > C.FLAT_TOL:
         lines += ["Not flat: the optima at 0.2–0.4 m/s were not re-run with this trial.", ""]
+        return lines
+    if curve_only:
+        lines += ["Flat, but the optima at 0.2–0.4 m/s and their robustness to U were **not re-run** "
+                  "(`--trial-curve-only`).", ""]
         return lines
     windows = windows_around(C.PAPER_OPTIMA, SENS_VELOCITIES)
     s4 = runner.windowed(windows, settings)
