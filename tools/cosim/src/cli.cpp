@@ -5,8 +5,10 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdlib>
 #include <thread>
 
@@ -163,6 +165,39 @@ Installation Installation::detect() {
 
 namespace {
 
+// Ctrl-C / SIGTERM: the only process-wide state of the master. The handler only sets the flag
+// (and restores the default action, so a second Ctrl-C kills at once); runs poll it between
+// steps and unwind, so the private temporary folders are removed.
+std::atomic<bool>& interruptFlag() {
+    static std::atomic<bool> flag{false};
+    return flag;
+}
+
+extern "C" void onInterrupt(int signal) {
+    interruptFlag().store(true);
+    std::signal(signal, SIG_DFL);
+}
+
+class InterruptGuard {
+  public:
+    InterruptGuard() {
+        interruptFlag().store(false);
+        oldInt_ = std::signal(SIGINT, onInterrupt);
+        oldTerm_ = std::signal(SIGTERM, onInterrupt);
+    }
+    ~InterruptGuard() {
+        std::signal(SIGINT, oldInt_);
+        std::signal(SIGTERM, oldTerm_);
+    }
+    InterruptGuard(const InterruptGuard&) = delete;
+    InterruptGuard& operator=(const InterruptGuard&) = delete;
+    bool interrupted() const { return interruptFlag().load(); }
+
+  private:
+    void (*oldInt_)(int) = SIG_DFL;
+    void (*oldTerm_)(int) = SIG_DFL;
+};
+
 // Runs a program with arguments (no shell), waits, returns its exit status.
 int spawnAndWait(const std::vector<std::string>& argv) {
     std::vector<char*> args;
@@ -235,6 +270,7 @@ struct CommonOptions {
         s.algorithm.threads = stepThreads;
         s.stopTime_s = stopTime_s;
         s.staticEquilibrium = !noEquilibrium;
+        s.algorithm.cancel = &interruptFlag();
         s.validate();
         return s;
     }
@@ -541,6 +577,7 @@ int commandSweep(const std::optional<std::string>& systemFile, const CommonOptio
     const auto outcomes =
         runSweep(loaded.structure, cache, sink, settings, assignments, threads, progress);
     const double wall = std::chrono::duration<double>(Clock::now() - started).count();
+    const bool interrupted = interruptFlag().load();
 
     const fs::path dir(outDir);
     const auto optima = sweepOptima(points, outcomes);
@@ -568,6 +605,10 @@ int commandSweep(const std::optional<std::string>& systemFile, const CommonOptio
                            (dir / "optima.json").string())
                    .c_str(),
                out);
+    if (interrupted) {
+        std::fputs("hsu-cosim: interrupted: the files hold the points finished so far\n", err);
+        return 130;
+    }
     int rc = 0;
     if (!noPlot) {
         const fs::path png = dir / "ride-sweep.png";
@@ -671,6 +712,7 @@ int runCli(int argc, char** argv, std::FILE* out, std::FILE* err) {
         return 64;
     }
     try {
+        const InterruptGuard guard;
         if (*info) {
             return commandInfo(infoFile, out);
         }

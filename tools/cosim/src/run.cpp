@@ -360,7 +360,10 @@ std::vector<SweepOutcome> runSweep(const SystemStructure& structure, FmuCache& c
         for (std::size_t i = next++; i < points.size(); i = next++) {
             SweepOutcome& out = outcomes[i];
             out.assignments = points[i];
-            if (!runner) {
+            const auto* cancel = settings.algorithm.cancel;
+            if (cancel != nullptr && cancel->load(std::memory_order_relaxed)) {
+                out.error = "interrupted before it started";
+            } else if (!runner) {
                 out.error = workerErrors[worker];
             } else {
                 try {

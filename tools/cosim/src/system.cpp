@@ -424,6 +424,9 @@ void System::run(Ticks stopTicks, const AlgorithmOptions& options,
         observer(now_);
     }
     while (now_ < stopTicks) {
+        if (options.cancel != nullptr && options.cancel->load(std::memory_order_relaxed)) {
+            throw Error(fmt::format("interrupted at t = {} s", toSeconds(now_)));
+        }
         if (stopTicks - now_ < h) {
             AlgorithmOptions last = options;
             last.step_s = toSeconds(stopTicks - now_);

@@ -3,6 +3,7 @@
 // tick clock, with optional input extrapolation (fmi2SetRealInputDerivatives).
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -45,6 +46,9 @@ struct AlgorithmOptions {
     bool extrapolateInputs = true;
     /// Threads for the parallel fmi2DoStep calls of Jacobi (1: on the calling thread).
     std::size_t threads = 1;
+    /// When set and true, run() stops before its next step with cosim::Error("interrupted"),
+    /// so that everything unwinds and the temporary folders are removed (Ctrl-C).
+    const std::atomic<bool>* cancel = nullptr;
 
     void validate() const;
 };
