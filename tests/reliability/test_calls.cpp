@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -151,7 +152,10 @@ TEST_P(Calls, NonFiniteInputsAreRefusedAtSetReal) {
     }
 }
 
-INSTANTIATE_TEST_SUITE_P(Reliability, Calls, testing::Values("hsu", "hull"));
+INSTANTIATE_TEST_SUITE_P(Reliability, Calls, testing::Values("hsu", "hull"),
+                         [](const testing::TestParamInfo<const char*>& info) {
+                             return std::string(info.param);
+                         });
 
 struct RunResult {
     fmi2Status status = fmi2OK;  // first non-OK status
@@ -191,10 +195,15 @@ std::string fmt(double x) {
 }
 
 struct Impossible {
+    const char* label;  // the test name's suffix
     const char* fmu;
     std::vector<std::string> names;
     std::vector<double> values;
 };
+
+void PrintTo(const Impossible& c, std::ostream* os) {
+    *os << c.label;
+}
 
 class ImpossibleInputs : public testing::TestWithParam<Impossible> {};
 
@@ -230,17 +239,20 @@ INSTANTIATE_TEST_SUITE_P(
     Reliability, ImpossibleInputs,
     testing::Values(
         // wheel travel far beyond the bump stop (the arm's travel is about 0.35 m)
-        Impossible{"hsu", {"wheelTravel"}, {10.0}},
-        Impossible{"hsu", {"wheelTravel"}, {-10.0}},  // far below full rebound
-        Impossible{"hsu", {"wheelTravel", "wheelTravelRate"}, {0.1, 1e6}},  // absurd rate
-        Impossible{"hsu", {"wheelTravelRate"}, {-1e300}},
-        Impossible{"hsu", {"wheelTravel"}, {DBL_MAX}}, Impossible{"hull", {"wheelForce[1]"}, {1e9}},
-        Impossible{"hull",
+        Impossible{"HsuTravel10m", "hsu", {"wheelTravel"}, {10.0}},
+        Impossible{"HsuTravelMinus10m", "hsu", {"wheelTravel"}, {-10.0}},  // far below full rebound
+        Impossible{
+            "HsuRate1e6", "hsu", {"wheelTravel", "wheelTravelRate"}, {0.1, 1e6}},  // absurd rate
+        Impossible{"HsuRateMinus1e300", "hsu", {"wheelTravelRate"}, {-1e300}},
+        Impossible{"HsuTravelDblMax", "hsu", {"wheelTravel"}, {DBL_MAX}},
+        Impossible{"HullForce1e9", "hull", {"wheelForce[1]"}, {1e9}},
+        Impossible{"HullForces1e9Alternating",
+                   "hull",
                    {"wheelForce[1]", "wheelForce[2]", "wheelForce[3]", "wheelForce[4]",
                     "wheelForce[5]", "wheelForce[6]"},
                    {1e9, -1e9, 1e9, -1e9, 1e9, -1e9}},
-        Impossible{"hull", {"wheelForce[3]"}, {-1e300}},
-        Impossible{"hull", {"terrainHeight[1]", "terrainRate[1]"}, {1e6, 1e6}}));
+        Impossible{"HullForceMinus1e300", "hull", {"wheelForce[3]"}, {-1e300}},
+        Impossible{"HullTerrain1e6", "hull", {"terrainHeight[1]", "terrainRate[1]"}, {1e6, 1e6}}));
 
 // After a CVODE failure, fmi2Reset + the same run gives exactly the fresh instance's result.
 TEST(ReliabilityReset, HsuAfterCvodeFailureRunsLikeFresh) {
