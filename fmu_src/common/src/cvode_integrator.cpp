@@ -33,6 +33,17 @@ void IntegratorOptions::validate(std::size_t stateCount) const {
         fail("maxStepSize", maxStepSize, ">= 0 (0: no limit)");
     if (maxOrder < 1 || maxOrder > 5)
         fail("maxOrder", maxOrder, "in 1..5");
+    if (!absoluteTolerances.empty()) {
+        if (absoluteTolerances.size() != stateCount) {
+            fail("absoluteTolerances.size()", static_cast<double>(absoluteTolerances.size()),
+                 "0 or the state count " + std::to_string(stateCount));
+        }
+        for (std::size_t i = 0; i < absoluteTolerances.size(); ++i) {
+            const double a = absoluteTolerances[i];
+            if (!(a > 0.0) || !std::isfinite(a))
+                fail("absoluteTolerances[" + std::to_string(i) + "]", a, "> 0 and finite");
+        }
+    }
     if (linearSolver == LinearSolverKind::Band) {
         const long n = static_cast<long>(stateCount);
         if (upperBandwidth < 0 || upperBandwidth >= std::max(n, 1L)) {
@@ -219,8 +230,19 @@ CvodeIntegrator::CvodeIntegrator(std::size_t stateCount, const IntegratorOptions
     m.check(CVodeSetErrHandlerFn(m.cvode, &Impl::errorHandler, &m), "CVodeSetErrHandlerFn");
     m.check(CVodeInit(m.cvode, &Impl::rhsCallback, 0.0, m.y), "CVodeInit");
     m.check(CVodeSetUserData(m.cvode, &m), "CVodeSetUserData");
-    m.check(CVodeSStolerances(m.cvode, options.relativeTolerance, options.absoluteTolerance),
-            "CVodeSStolerances");
+    if (options.absoluteTolerances.empty()) {
+        m.check(CVodeSStolerances(m.cvode, options.relativeTolerance, options.absoluteTolerance),
+                "CVodeSStolerances");
+    } else {
+        N_Vector atol = N_VNew_Serial(n, m.ctx);
+        if (!atol)
+            throw Error("CVODE setup: N_VNew_Serial failed");
+        for (sunindextype i = 0; i < n; ++i)
+            NV_Ith_S(atol, i) = options.absoluteTolerances[static_cast<std::size_t>(i)];
+        const int flag = CVodeSVtolerances(m.cvode, options.relativeTolerance, atol);
+        N_VDestroy(atol);  // CVODE keeps its own copy
+        m.check(flag, "CVodeSVtolerances");
+    }
     m.check(CVodeSetMaxNumSteps(m.cvode, options.maxSteps), "CVodeSetMaxNumSteps");
     m.check(CVodeSetMaxOrd(m.cvode, options.maxOrder), "CVodeSetMaxOrd");
     if (options.maxStepSize > 0.0) {

@@ -272,6 +272,7 @@ fmi2Status Instance::exitInitializationMode() {
     }
     integrator_.reset();
     needReinit_ = true;
+    changedInputs_.clear();
     lastSuccessfulTime_ = time_;
     state_ = kStepComplete;
     computeOutputs();
@@ -294,6 +295,7 @@ fmi2Status Instance::reset() {
     stopTime_ = tolerance_ = 0.0;
     environment_.tolerance = 0.0;
     needReinit_ = needConfigure_ = true;
+    changedInputs_.clear();
     outputsValid_ = false;
     state_ = kInstantiated;
     return fmi2OK;
@@ -395,7 +397,7 @@ fmi2Status Instance::setReal(const fmi2ValueReference vr[], std::size_t nvr,
         if (state_ == kStepComplete) {
             if (v.causality == Causality::Input) {
                 if (!sameWithinRounding(value[k], values_.extrapolated(i, time_)))
-                    needReinit_ = true;
+                    changedInputs_.push_back(i);
             } else if (value[k] != s.real) {
                 if (!tunableChanged)
                     before = values_.slots();
@@ -524,7 +526,7 @@ fmi2Status Instance::setRealInputDerivatives(const fmi2ValueReference vr[], std:
         const std::size_t i = values_.indexOf(*values_.find(vr[k]));
         Values::Slot& s = values_.slot(i);
         if (state_ == kStepComplete && s.realDerivative != value[k])
-            needReinit_ = true;
+            changedInputs_.push_back(i);
         s.real = values_.extrapolated(i, time_);  // rebase the extrapolation at the current time
         s.realTime = time_;
         s.realDerivative = value[k];
@@ -557,33 +559,36 @@ fmi2Status Instance::getRealOutputDerivatives(const fmi2ValueReference vr[], std
         return fmi2OK;
     ensureOutputs();
     ensureConfigured();
-    std::vector<double> difference(nvr, 0.0);
+    difference_.assign(nvr, 0.0);
     if (anyDifference) {
-        // central difference along the current RHS and the input extrapolation
+        // central difference along the current RHS and the input extrapolation (scratch
+        // vectors are members: no allocation once their capacity is reached)
         const double h =
             std::cbrt(std::numeric_limits<double>::epsilon()) * std::max(1.0, std::fabs(time_));
-        std::vector<double> f(x_.size()), xs(x_.size());
+        derivative_.assign(x_.size(), 0.0);
+        xShifted_.resize(x_.size());
         if (!x_.empty()) {
             values_.setEvaluationTime(time_);
-            model_->derivatives(values_, time_, x_, f);
+            model_->derivatives(values_, time_, x_, derivative_);
         }
-        const std::vector<Values::Slot> saved = values_.slots();
-        std::vector<double> plus(nvr), minus(nvr);
+        savedSlots_ = values_.slots();
+        plus_.resize(nvr);
+        minus_.resize(nvr);
         for (const double sign : {1.0, -1.0}) {
             const double t = time_ + sign * h;
             for (std::size_t i = 0; i < x_.size(); ++i)
-                xs[i] = x_[i] + sign * h * f[i];
+                xShifted_[i] = x_[i] + sign * h * derivative_[i];
             values_.setEvaluationTime(t);
-            model_->outputs(values_, t, xs);
+            model_->outputs(values_, t, xShifted_);
             for (std::size_t k = 0; k < nvr; ++k) {
-                (sign > 0 ? plus : minus)[k] =
+                (sign > 0 ? plus_ : minus_)[k] =
                     values_.slot(values_.indexOf(*values_.find(vr[k]))).real;
             }
-            values_.slots() = saved;
+            values_.slots() = savedSlots_;
         }
         values_.setEvaluationTime(time_);
         for (std::size_t k = 0; k < nvr; ++k)
-            difference[k] = (plus[k] - minus[k]) / (2.0 * h);
+            difference_[k] = (plus_[k] - minus_[k]) / (2.0 * h);
     }
     for (std::size_t k = 0; k < nvr; ++k) {
         const Variable& v = *values_.find(vr[k]);
@@ -593,7 +598,7 @@ fmi2Status Instance::getRealOutputDerivatives(const fmi2ValueReference vr[], std
         } else if (v.variability != Variability::Continuous) {
             value[k] = 0.0;
         } else {
-            value[k] = difference[k];
+            value[k] = difference_[k];
         }
     }
     return fmi2OK;
@@ -612,6 +617,7 @@ void Instance::ensureIntegrator() {
     IntegratorOptions options = model_->integratorOptions(values_);
     if (toleranceDefined_)
         options.relativeTolerance = tolerance_;
+    restartOnInputChange_ = options.restartOnInputChange;
     integrator_ = std::make_unique<CvodeIntegrator>(
         x_.size(), options,
         [this](double t, std::span<const double> x, std::span<double> dxdt) { rhs(t, x, dxdt); },
@@ -627,6 +633,20 @@ void Instance::ensureIntegrator() {
                         warning ? LogCategory::Warning : LogCategory::Error, message);
         });
     needReinit_ = true;
+}
+
+// A changed input restarts CVODE unless the model allows smooth input changes and every changed
+// input carries an input derivative (IntegratorOptions::restartOnInputChange).
+bool Instance::inputsNeedRestart() const {
+    if (changedInputs_.empty())
+        return false;
+    if (restartOnInputChange_)
+        return true;
+    for (const std::size_t i : changedInputs_) {
+        if (values_.slot(i).realDerivative == 0.0)
+            return true;
+    }
+    return false;
 }
 
 fmi2Status Instance::doStep(double tc, double h) {
@@ -647,14 +667,15 @@ fmi2Status Instance::doStep(double tc, double h) {
     ensureConfigured();
     if (!x_.empty()) {
         ensureIntegrator();
-        if (needReinit_ || !integrator_->initialised())
+        if (needReinit_ || inputsNeedRestart() || !integrator_->initialised())
             integrator_->reinit(time_, x_);
         needReinit_ = false;
-        const std::vector<double> before = x_;
+        changedInputs_.clear();
+        xBefore_ = x_;
         try {
             integrator_->advanceTo(tout, x_);
         } catch (const IntegrationError& e) {
-            x_ = before;
+            x_ = xBefore_;
             needReinit_ = true;
             if (!e.recoverable())
                 throw Error(std::string("fmi2DoStep: ") + e.what());
@@ -665,12 +686,13 @@ fmi2Status Instance::doStep(double tc, double h) {
             return fmi2Discard;
         }
     }
+    changedInputs_.clear();  // (also when there are no states)
     time_ = tout;
     lastSuccessfulTime_ = tout;
-    const std::vector<double> atEnd = x_;
+    xBefore_ = x_;  // the state at the end of the step
     values_.setEvaluationTime(time_);
     model_->stepCompleted(values_, time_, x_);
-    if (x_ != atEnd)
+    if (x_ != xBefore_)
         needReinit_ = true;
     computeOutputs();
     return fmi2OK;

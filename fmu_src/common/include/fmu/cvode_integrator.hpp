@@ -8,6 +8,7 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <vector>
 
 namespace fmu {
 
@@ -22,6 +23,17 @@ struct IntegratorOptions {
     LinearSolverKind linearSolver = LinearSolverKind::Dense;
     long upperBandwidth = 0;  // Band only
     long lowerBandwidth = 0;
+    // Per-state absolute tolerances [state units]; empty: absoluteTolerance for every state.
+    std::vector<double> absoluteTolerances;
+    // Restart CVODE (CVodeReInit) when a continuous Real input is set to a value other than
+    // its extrapolation, or gets a new input derivative (fmu::Instance reads this). false: no
+    // restart when every changed input comes with an input derivative (the importer says its
+    // inputs are smooth, fmi2SetRealInputDerivatives), so the solver keeps its step size and
+    // order across the communication point; the right-hand side is then only piecewise smooth
+    // there, which a low-order stiff model (the HSU: one mass state, 0.1 ms time constant)
+    // crosses at no cost. Inputs set without a derivative (sample and hold), parameter and
+    // Integer/Boolean/String changes, reset and FMU-state get/set always restart.
+    bool restartOnInputChange = true;
 
     // Throws fmu::Error naming the field, value and limit.
     void validate(std::size_t stateCount) const;

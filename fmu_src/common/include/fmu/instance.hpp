@@ -110,6 +110,7 @@ class Instance {
     void ensureOutputs();
     void computeOutputs();
     void ensureIntegrator();
+    bool inputsNeedRestart() const;
     void rhs(double t, std::span<const double> x, std::span<double> dxdt);
     void createModel();
 
@@ -130,7 +131,12 @@ class Instance {
     bool toleranceDefined_ = false;
     double tolerance_ = 0.0;
     double lastSuccessfulTime_ = 0.0;
-    bool needReinit_ = true;     // restart CVODE at the next step (discontinuity, restore, save)
+    bool needReinit_ = true;  // restart CVODE at the next step (discontinuity, restore, save)
+    std::vector<std::size_t> changedInputs_;  // inputs that left their extrapolation this step
+    bool restartOnInputChange_ = true;        // IntegratorOptions::restartOnInputChange
+    // scratch of fmi2DoStep and fmi2GetRealOutputDerivatives (no allocation per call)
+    std::vector<double> xBefore_, derivative_, xShifted_, plus_, minus_, difference_;
+    std::vector<Values::Slot> savedSlots_;
     bool needConfigure_ = true;  // call Model::configure... (initialState) before the next use
     bool outputsValid_ = false;
 };
