@@ -132,6 +132,10 @@ class HsuFmuModel final : public fmu::Model {
         o.relativeTolerance = 1e-6;  // fmi2SetupExperiment's tolerance overrides it
         o.absoluteTolerance = 1e-9;  // kg on M (static M is of order 0.05-0.8 kg); E is rtol-bound
         o.maxSteps = 50000;
+        // The unit is a first-order stiff system driven by position inputs: crossing a
+        // communication point where the master sets new inputs needs no CVODE restart, and
+        // not restarting halves the cost of a step (tools/bench, hsu-microbench HsuFmuDoStep).
+        o.restartOnInputChange = false;
         return o;
     }
 
