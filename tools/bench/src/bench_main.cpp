@@ -430,6 +430,7 @@ class Bench {
     // runs a child process, stdout to `stdoutFile`; returns its exit status
     static int spawn(const std::vector<std::string>& args, const std::string& stdoutFile,
                      rusage* usage) {
+        std::fflush(nullptr);  // or the child's freopen writes our buffered output again
         const pid_t pid = fork();
         if (pid < 0) {
             throw std::runtime_error("fork failed");
