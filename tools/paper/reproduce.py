@@ -393,8 +393,11 @@ def compare_physics_md(sweep: vehicle.Sweep) -> tuple[list[str], float]:
 # ---------------------------------------------------------------------------------------------
 def claims_table(claims: list[C.Claim]) -> list[str]:
     lines = ["| item | paper says | we get | holds? | criterion / note |", "|---|---|---|---|---|"]
+    def cell(text: str) -> str:
+        return text.replace("|", "\\|")
+
     for c in claims:
-        lines.append(f"| {c.item} | {c.paper} | {c.ours} | {c.verdict} | {c.note} |")
+        lines.append(f"| {c.item} | {cell(c.paper)} | {cell(c.ours)} | {c.verdict} | {cell(c.note)} |")
     return lines
 
 
