@@ -132,6 +132,14 @@ class HullFmuModel final : public fmu::Model {
         o.linearSolver = fmu::LinearSolverKind::Band;
         o.upperBandwidth = kUpperBandwidth;
         o.lowerBandwidth = kLowerBandwidth;
+        // The Wk filter states are driven by the driver's acceleration, which kinks at every
+        // communication point (the suspension forces are sampled inputs): held to 1e-8 they
+        // force ~27 internal steps per 1 ms step. Their own tolerance (their outputs are
+        // accelerations of order 0.1-1 m/s^2) leaves the weighted rms unchanged (tools/bench,
+        // tests/monolithic) and cuts the hull's cost by about a quarter.
+        o.absoluteTolerances.assign(kStateCount, o.absoluteTolerance);
+        for (std::size_t i = kFilter0; i < kFilter0 + kFilterStates; ++i)
+            o.absoluteTolerances[i] = 1e-4;
         return o;
     }
 
