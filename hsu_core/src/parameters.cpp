@@ -84,6 +84,25 @@ void HsuParameters::validate() const {
         if (!(v >= 0.0))
             fail(name, v, unit, "must be >= 0");
     };
+    // Upper limits: far beyond any suspension unit, they keep the derived quantities (volumes,
+    // strokes, areas) finite, so a typo is named here rather than as a NaN volume later.
+    auto atMost = [&](std::string_view name, double v, std::string_view unit, double limit) {
+        if (!(v <= limit))
+            fail(name, v, unit, "must be <= " + num(limit) + " " + std::string(unit));
+    };
+    for (std::string_view name :
+         {"pistonDiameter", "floatingPistonDiameter", "oilLength1", "oilLength2", "gasLength",
+          "valveSeatDiameter", "armLength", "crankLength", "valveMaxLift"})
+        atMost(name, this->*findParameterField(name)->member, "m", 10.0);
+    atMost("bulkModulus", bulkModulus, "Pa", 1e20);  // large values: the rigid-oil limit
+    for (std::string_view name : {"chargePressure", "valveCrackPressure",
+                                  "valveSecondStagePressure", "laminarPressureDrop"})
+        atMost(name, this->*findParameterField(name)->member, "Pa", 1e11);
+    for (std::string_view name : {"valveSpringRate", "valveSecondStageSpringRate", "stopStiffness"})
+        atMost(name, this->*findParameterField(name)->member, "N/m", 1e12);
+    atMost("oilDensity", oilDensity, "kg/m3", 2e4);
+    atMost("gasGamma", gasGamma, "", 5.0 / 3.0);  // monatomic gas: the largest adiabatic index
+
     positive("chargePressure", chargePressure, "Pa");
     positive("oilDensity", oilDensity, "kg/m3");
     positive("bulkModulus", bulkModulus, "Pa");
@@ -123,6 +142,16 @@ void HsuParameters::validate() const {
                      " m in two-stage mode");
         nonNegative("valveSecondStagePressure", valveSecondStagePressure, "Pa");
         positive("valveSecondStageSpringRate", valveSecondStageSpringRate, "N/m");
+        // Eq. 17': the second stage moves once the first is on its stop; below that pressure
+        // the lift would jump to h1 where the second stage starts
+        const double seatArea = kPi / 4 * valveSeatDiameter * valveSeatDiameter;
+        const double firstStageOpen =
+            valveCrackPressure + valveSpringRate * valveFirstStageLift / seatArea;
+        if (!(valveSecondStagePressure >= firstStageOpen))
+            fail("valveSecondStagePressure", valveSecondStagePressure, "Pa",
+                 "must be >= the pressure at which the first stage reaches its stop, "
+                 "valveCrackPressure + valveSpringRate*valveFirstStageLift/seat area = " +
+                     num(firstStageOpen) + " Pa");
     }
     positive("laminarPressureDrop", laminarPressureDrop, "Pa");
     nonNegative("stopStiffness", stopStiffness, "N/m");

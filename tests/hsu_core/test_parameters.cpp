@@ -119,7 +119,11 @@ INSTANTIATE_TEST_SUITE_P(
         BadValue{"crankLength", -0.1, "> 0"}, BadValue{"armRotationMax", 0.0, "> 0"},
         BadValue{"armAngleRebound", 1.6, "90 deg"}, BadValue{"armRotationMax", 2.5, "-90 deg"},
         BadValue{"crankAxisAngle", 0.5, "changes sign"},
-        BadValue{"crankAxisAngle", 3.3, "changes sign"}),
+        BadValue{"crankAxisAngle", 3.3, "changes sign"},
+        BadValue{"pistonDiameter", 1e300, "<= 10 m"}, BadValue{"crankLength", 1e300, "<= 10 m"},
+        BadValue{"oilDensity", 1e300, "<= 20000"}, BadValue{"stopStiffness", 1e300, "<= 1e+12"},
+        BadValue{"gasGamma", 2.0, "<= 1.6"},
+        BadValue{"valveSecondStagePressure", 3e5, "first stage reaches its stop"}),
     [](const ::testing::TestParamInfo<BadValue>& info) {
         return std::string(info.param.field) + "_" + std::to_string(info.index);
     });
