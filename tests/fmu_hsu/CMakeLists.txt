@@ -11,6 +11,12 @@ target_compile_definitions(hsu_fmu_tests PRIVATE
 add_dependencies(hsu_fmu_tests hsu_fmu_fmu)
 gtest_discover_tests(hsu_fmu_tests DISCOVERY_TIMEOUT 60)
 
+# In a sanitizer build (HSU_SANITIZE) the FMU depends on the shared sanitizer runtimes, which
+# neither a plain Python nor the static-linking check accepts: those tests are left out there.
+if(HSU_SANITIZE)
+    return()
+endif()
+
 # The binary: only fmi2* exported, only the C library family needed.
 add_test(NAME HsuFmuBinary.ExportsAndDependencies
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_binary.sh

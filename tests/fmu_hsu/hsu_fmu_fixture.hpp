@@ -7,7 +7,6 @@
 #include <fstream>
 #include <map>
 #include <memory>
-#include <regex>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -28,10 +27,16 @@ struct HsuFmu {
         std::stringstream s;
         s << in.rdbuf();
         const std::string xml = s.str();
-        const std::regex sv(R"re(<ScalarVariable name="([^"]+)" valueReference="([0-9]+)")re");
-        for (auto it = std::sregex_iterator(xml.begin(), xml.end(), sv);
-             it != std::sregex_iterator(); ++it)
-            vr[(*it)[1]] = static_cast<fmi2ValueReference>(std::stoul((*it)[2]));
+        // <ScalarVariable name="N" valueReference="R" ...> as the generator writes it
+        const std::string tag = "<ScalarVariable name=\"", ref = "\" valueReference=\"";
+        for (auto at = xml.find(tag); at != std::string::npos; at = xml.find(tag, at + 1)) {
+            const auto nameBegin = at + tag.size();
+            const auto nameEnd = xml.find(ref, nameBegin);
+            if (nameEnd == std::string::npos)
+                break;
+            vr[xml.substr(nameBegin, nameEnd - nameBegin)] =
+                static_cast<fmi2ValueReference>(std::stoul(xml.substr(nameEnd + ref.size())));
+        }
     }
     fmi2ValueReference ref(const std::string& name) const {
         const auto it = vr.find(name);
