@@ -6,16 +6,13 @@
 #include <stdexcept>
 #include <string>
 
+#include "format_number.hpp"
 #include "hsu/physics.hpp"
 #include "hsu/tables.hpp"
 
 namespace hsu {
 namespace {
-std::string num(double v) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.9g", v);
-    return buf;
-}
+using detail::num;
 }  // namespace
 
 HsuTables HsuTables::fromCsv(const CsvTable* floatingPiston, const CsvTable* valveResistance,

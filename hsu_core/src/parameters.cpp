@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <string>
 
+#include "format_number.hpp"
 #include "hsu/physics.hpp"
 
 namespace hsu {
@@ -44,9 +45,7 @@ constexpr std::array<ParameterField, 27> kFields{{
 }};
 
 std::string num(double v) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.6g", v);
-    return buf;
+    return detail::num(v, 6);
 }
 
 [[noreturn]] void fail(std::string_view field, double value, std::string_view unit,

@@ -1,4 +1,5 @@
 #include "hsu/physics.hpp"
+#include "format_number.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,11 +9,7 @@
 
 namespace hsu {
 namespace {
-std::string num(double v) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.9g", v);
-    return buf;
-}
+using detail::num;
 }  // namespace
 
 // ---- geometry -------------------------------------------------------------------------------

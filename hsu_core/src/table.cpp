@@ -1,4 +1,5 @@
 #include "hsu/table.hpp"
+#include "format_number.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -12,9 +13,7 @@ namespace hsu {
 namespace {
 
 std::string num(double v) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.10g", v);
-    return buf;
+    return detail::num(v, 10);
 }
 
 std::string withUnit(double v, const std::string& unit) {
