@@ -54,13 +54,15 @@ SENS_VELOCITIES = [0.2, 0.3, 0.4]
 # None: ±1 mm by 0.5 mm around the paper's optima (2, 3, 4 mm); a window whose minimum is at its
 # edge is extended by 1 mm. The shorter sweep uses the guard test's grid; the linear sweep, whose
 # optima move up by about 3 mm (physics.md §8), a 1 mm grid from 3 mm at 0.2 and 0.4 m/s (its points
-# cost about twice a log sweep's). T = 90 s and U = 4.5 m/s are left out to keep --sensitivity
-# near 30 min of a shared 2-core machine.
+# cost about twice a log sweep's). The sweep duration and the vehicle speed are varied both ways.
 SENSITIVITY = [
     ("sweep duration T = 25 s", {"hull.sweepDuration": "25"},
      {0.2: [1.0, 2.0, 3.0, 4.0, 6.0], 0.4: [1.0, 2.0, 3.0, 4.0, 6.0]}),
+    ("sweep duration T = 40 s", {"hull.sweepDuration": "40"}, None),
+    ("sweep duration T = 90 s", {"hull.sweepDuration": "90"}, None),
     ("linear sweep law", {"hull.sweepLaw": "2"}, {v: [3.0, 4.0, 5.0, 6.0, 7.0, 8.0] for v in (0.2, 0.4)}),
     ("vehicle speed U = 3.5 m/s", {"hull.vehicleSpeed": "3.5"}, None),
+    ("vehicle speed U = 4.5 m/s", {"hull.vehicleSpeed": "4.5"}, None),
 ]
 
 
@@ -609,7 +611,7 @@ def sensitivity_section(runner: Runner, base: dict, main_sweep) -> list[str]:
         o = vehicle.optima(s)
         worst[name] = max(abs(o[v].orifice_mm - base[v].orifice_mm) for v in o if v in base)
     lines += ["", "Largest shift per variant: " + ", ".join(f"{k}: {v:.2f} mm" for k, v in worst.items())
-              + ". Not run here (time): T = 40/90 s and U = 4.5 m/s; physics.md §8 (its implementation) gives "
+              + ". For comparison, physics.md §8 (its implementation) gives "
               "T = 40/90 s ≤ 0.27 mm, U = 3.5: 2.63/3.40/4.17, U = 4.5: 1.74/2.58/3.84, linear sweep: "
               "5.06/5.71/6.13 mm.", ""]
     return lines
