@@ -14,6 +14,7 @@ debian_packages=(
     libgtest-dev libgmock-dev libbenchmark-dev
     python3 python3-venv python3-pip
     valgrind clang libclang-rt-14-dev
+    libopenmpi-dev openmpi-bin libtomlplusplus-dev
 )
 
 missing=()

@@ -17,6 +17,9 @@ cosim_test_fmu(cosim_test_coupler coupler TEST_FMU_COUPLER
     "TEST_FMU_GUID=\"{6d1f4a0c-coupler-0001}\"")
 cosim_test_fmu(cosim_test_nodostep mass TEST_FMU_MASS TEST_FMU_OMIT_DOSTEP
     "TEST_FMU_GUID=\"{6d1f4a0c-mass-0001}\"")
+# The mass whose fmi2DoStep hangs (never returns) at failAt: the watchdog test.
+cosim_test_fmu(cosim_test_hang mass TEST_FMU_MASS TEST_FMU_HANG
+    "TEST_FMU_GUID=\"{6d1f4a0c-mass-0001}\"")
 
 add_executable(cosim_tests
     test_loading.cpp
@@ -24,14 +27,24 @@ add_executable(cosim_tests
     test_sweep.cpp
     test_vehicle.cpp
     test_ssd.cpp
+    test_study.cpp
 )
 target_link_libraries(cosim_tests PRIVATE cosim PkgConfig::COSIM_TEST_LIBZIP LibXml2::LibXml2
     GTest::gtest_main)
-add_dependencies(cosim_tests cosim_test_mass cosim_test_coupler cosim_test_nodostep)
+add_dependencies(cosim_tests cosim_test_mass cosim_test_coupler cosim_test_nodostep
+    cosim_test_hang hsu-cosim)
+# mpirun for the MPI tests (skipped, not passed, when hsu-cosim has no MPI).
+set(cosim_test_mpiexec "")
+if(HSU_COSIM_MPI AND MPIEXEC_EXECUTABLE)
+    set(cosim_test_mpiexec "${MPIEXEC_EXECUTABLE}")
+endif()
 target_compile_definitions(cosim_tests PRIVATE
     COSIM_TEST_MASS_SO="$<TARGET_FILE:cosim_test_mass>"
     COSIM_TEST_COUPLER_SO="$<TARGET_FILE:cosim_test_coupler>"
     COSIM_TEST_NODOSTEP_SO="$<TARGET_FILE:cosim_test_nodostep>"
+    COSIM_TEST_HANG_SO="$<TARGET_FILE:cosim_test_hang>"
+    COSIM_TEST_HSU_COSIM="$<TARGET_FILE:hsu-cosim>"
+    COSIM_TEST_MPIEXEC="${cosim_test_mpiexec}"
     COSIM_TEST_FMU_DIR="${HSU_FMU_DIR}"
     COSIM_TEST_RIDE_SSD="${PROJECT_SOURCE_DIR}/tools/cosim/ride.ssd"
     COSIM_TEST_RIDE_SSP="${PROJECT_BINARY_DIR}/tools/cosim/ride.ssp"

@@ -15,16 +15,43 @@ add_library(cosim STATIC
     src/system.cpp
     src/run.cpp
     src/report.cpp
+    src/study.cpp
+    src/engine.cpp
+    src/cluster.cpp
 )
 target_include_directories(cosim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(cosim
     PUBLIC fmi2_api fmt::fmt Threads::Threads ${CMAKE_DL_LIBS}
     PRIVATE PkgConfig::LIBZIP LibXml2::LibXml2)
+# Study files (TOML, toml++ = Debian libtomlplusplus-dev).
+find_package(tomlplusplus CONFIG REQUIRED)
+target_link_libraries(cosim PRIVATE tomlplusplus::tomlplusplus)
+
+# MPI (Open MPI: libopenmpi-dev, openmpi-bin) for sweeps and studies under mpirun; optional.
+set(HSU_WITH_MPI AUTO CACHE STRING "hsu-cosim with MPI: AUTO (when found), ON or OFF")
+set_property(CACHE HSU_WITH_MPI PROPERTY STRINGS AUTO ON OFF)
+set(HSU_COSIM_MPI OFF)
+if(NOT HSU_WITH_MPI STREQUAL "OFF")
+    if(HSU_WITH_MPI STREQUAL "ON")
+        find_package(MPI REQUIRED COMPONENTS C)
+    else()
+        find_package(MPI QUIET COMPONENTS C)
+    endif()
+    if(MPI_C_FOUND)
+        set(HSU_COSIM_MPI ON)
+        target_link_libraries(cosim PUBLIC MPI::MPI_C)
+        target_compile_definitions(cosim PRIVATE HSU_COSIM_WITH_MPI=1)
+    endif()
+endif()
+set(HSU_COSIM_MPI ${HSU_COSIM_MPI} CACHE INTERNAL "hsu-cosim built with MPI")
+message(STATUS "hsu-cosim with MPI: ${HSU_COSIM_MPI}")
+
 find_package(CLI11 CONFIG REQUIRED)
 target_sources(cosim PRIVATE src/cli.cpp)
 target_link_libraries(cosim PRIVATE CLI11::CLI11)
 target_compile_definitions(cosim PRIVATE
     HSU_COSIM_RIDE_SSD="${CMAKE_CURRENT_SOURCE_DIR}/ride.ssd"
+    HSU_COSIM_DEFAULT_STUDY="${CMAKE_CURRENT_SOURCE_DIR}/studies/ride_sweep.toml"
     HSU_COSIM_FMU_DIR="${HSU_FMU_DIR}"
     HSU_COSIM_PYTHON="${HSU_PYTHON}"
     HSU_COSIM_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/../plots/ride_sweep.py")
@@ -34,10 +61,12 @@ target_link_libraries(hsu-cosim PRIVATE cosim)
 
 # ride.ssd and the plot script next to the binary (the binary looks there first).
 configure_file(ride.ssd ${CMAKE_CURRENT_BINARY_DIR}/ride.ssd COPYONLY)
+configure_file(studies/ride_sweep.toml ${CMAKE_CURRENT_BINARY_DIR}/ride_sweep.toml COPYONLY)
 configure_file(${CMAKE_CURRENT_SOURCE_DIR}/../plots/ride_sweep.py
     ${CMAKE_CURRENT_BINARY_DIR}/ride_sweep.py COPYONLY)
 install(TARGETS hsu-cosim RUNTIME DESTINATION bin)
-install(FILES ride.ssd ${CMAKE_CURRENT_SOURCE_DIR}/../plots/ride_sweep.py DESTINATION bin)
+install(FILES ride.ssd studies/ride_sweep.toml ${CMAKE_CURRENT_SOURCE_DIR}/../plots/ride_sweep.py
+    DESTINATION bin)
 
 # ride.ssp: the SSP archive of the built-in vehicle (SystemStructure.ssd + resources/*.fmu),
 # built when both FMU targets exist (fmu_src is configured before tools/).

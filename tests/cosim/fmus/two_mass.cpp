@@ -7,7 +7,8 @@
 //                     fine sub-steps inside each communication step.
 // Both provide first output derivatives and accept first input derivatives. Parameter failAt
 // (s) makes fmi2DoStep fail from that time on (for the error-handling tests); a negative mass
-// makes fmi2ExitInitializationMode fail. TEST_FMU_OMIT_DOSTEP leaves fmi2DoStep out.
+// makes fmi2ExitInitializationMode fail. TEST_FMU_OMIT_DOSTEP leaves fmi2DoStep out;
+// TEST_FMU_HANG makes fmi2DoStep hang (never return) at failAt instead of failing.
 #define FMI2_EXPORTING
 #include "fmi2/fmi2.h"
 
@@ -17,6 +18,10 @@
 #include <cstring>
 #include <new>
 #include <string>
+#ifdef TEST_FMU_HANG
+#include <chrono>
+#include <thread>
+#endif
 
 #ifndef TEST_FMU_GUID
 #error "TEST_FMU_GUID must be defined"
@@ -307,6 +312,11 @@ fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReferenc
 fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolean) {
     Model* m = model(c);
     if (m->value[kFailAt] >= 0.0 && t + h > m->value[kFailAt]) {
+#ifdef TEST_FMU_HANG
+        for (;;) {  // a hung fmi2DoStep, for the master's watchdog test: never returns
+            std::this_thread::sleep_for(std::chrono::seconds(1));
+        }
+#endif
         m->log(fmi2Error, "error", "failAt reached: the test FMU refuses this step");
         return fmi2Error;
     }

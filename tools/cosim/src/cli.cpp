@@ -14,15 +14,20 @@
 
 #include <fmt/format.h>
 
+#include "cosim/engine.hpp"
 #include "cosim/error.hpp"
 #include "cosim/fmu.hpp"
 #include "cosim/report.hpp"
 #include "cosim/run.hpp"
+#include "cosim/study.hpp"
 #include "cosim/system.hpp"
 #include "cosim/xml.hpp"
 
 #ifndef HSU_COSIM_RIDE_SSD
 #define HSU_COSIM_RIDE_SSD ""
+#endif
+#ifndef HSU_COSIM_DEFAULT_STUDY
+#define HSU_COSIM_DEFAULT_STUDY ""
 #endif
 #ifndef HSU_COSIM_FMU_DIR
 #define HSU_COSIM_FMU_DIR ""
@@ -106,17 +111,7 @@ std::vector<double> parseList(const std::string& text, const char* what) {
         const double start = number(std::string_view(text).substr(0, a));
         const double stop = number(std::string_view(text).substr(a + 1, b - a - 1));
         const double step = number(std::string_view(text).substr(b + 1));
-        if (!(step > 0.0) || stop < start) {
-            throw Error(fmt::format("{}: '{}': need STEP > 0 and STOP >= START", what, text));
-        }
-        const long n = std::lround(std::floor((stop - start) / step + 1e-9));
-        if (n > 100000) {
-            throw Error(fmt::format("{}: '{}' has too many values", what, text));
-        }
-        for (long i = 0; i <= n; ++i) {
-            // integer index times step: no accumulated rounding, and 1.5 stays 1.5
-            values.push_back(std::round((start + static_cast<double>(i) * step) * 1e12) / 1e12);
-        }
+        values = linearRange(start, stop, step, fmt::format("{}: '{}'", what, text));
     } else {
         std::string_view rest = text;
         while (true) {
@@ -149,6 +144,11 @@ Installation Installation::detect() {
     }
     if (std::string(HSU_COSIM_FMU_DIR).size() > 0) {
         inst.fmuDirs.emplace_back(HSU_COSIM_FMU_DIR);
+    }
+    if (!exeDir.empty() && fs::is_regular_file(exeDir / "ride_sweep.toml", ec)) {
+        inst.defaultStudy = exeDir / "ride_sweep.toml";
+    } else {
+        inst.defaultStudy = HSU_COSIM_DEFAULT_STUDY;
     }
     const char* python = std::getenv("HSU_PYTHON");
     inst.python = (python != nullptr && *python != '\0') ? python : HSU_COSIM_PYTHON;
@@ -490,129 +490,277 @@ int commandSimulate(const std::optional<std::string>& systemFile, const CommonOp
     return 0;
 }
 
-// ---- sweep ----
+// ---- sweep and study: one engine ----
 
-int commandSweep(const std::optional<std::string>& systemFile, const CommonOptions& o,
-                 const std::string& orificeList, const std::string& velocityList,
-                 std::size_t threads, const std::string& outDir, bool noPlot, std::FILE* out,
-                 std::FILE* err) {
-    const Installation inst = Installation::detect();
-    const fs::path file = systemFile ? fs::path(*systemFile) : inst.rideSsd;
-    const LoadedSystem loaded = loadSystem(file, searchDirs(inst, o));
-    FmuCache cache;
-    auto sink = std::make_shared<LogSink>(err, o.verbose ? fmi2OK : fmi2Warning);
-    const RunSettings settings = o.settings(1);
-    const auto common = expandSets(loaded.structure, cache, o.sets);
-    const auto orifices = parseList(orificeList, "--orifice-mm");
-    const auto velocities = parseList(velocityList, "--ground-velocity");
+struct StudyRunOptions {
+    std::size_t threads = 0;  ///< per rank; 0: all cores (1 per rank under MPI)
+    std::string outDir;
+    bool noPlot = false;
+    bool resume = false;
+    double pointTimeout_s = 0.0;
+    std::string command;  ///< "sweep" or "study"
+};
 
-    // Which components take the two sweep variables.
-    std::vector<std::string> orificeComponents, velocityComponents;
+std::string compactList(const std::vector<std::size_t>& v) {
+    std::string out;
+    for (std::size_t i = 0; i < v.size(); ++i) {
+        std::size_t j = i;
+        while (j + 1 < v.size() && v[j + 1] == v[j] + 1) {
+            ++j;
+        }
+        out += (out.empty() ? "" : ",") +
+               (j > i ? fmt::format("{}-{}", v[i], v[j]) : fmt::format("{}", v[i]));
+        i = j;
+    }
+    return out;
+}
+
+// Runs a bound study: the points on this rank's threads (and the other ranks under MPI), the
+// journal, then (rank 0) sweep.csv, optima.json, sweep.json, the table and the figure.
+int runStudy(const Installation& inst, const fs::path& systemFile, const LoadedSystem& loaded,
+             FmuCache& cache, const Study& study, const std::vector<Assignment>& common,
+             const RunSettings& settings, StudyRunOptions ro, Cluster* cluster, std::FILE* out,
+             std::FILE* err, const std::shared_ptr<LogSink>& sink) {
+    const bool root = cluster == nullptr || cluster->rank() == 0;
+    const int ranks = cluster != nullptr ? cluster->size() : 1;
+    const auto points = studyPoints(study, common);
+
+    // Column header and the fingerprint of what the rows depend on (not threads or ranks).
+    std::vector<std::string> columns;
+    for (const auto& p : study.parameters) {
+        columns.push_back(p.column);
+    }
+    for (const auto& m : study.metrics) {
+        columns.push_back(m.name);
+    }
+    columns.push_back("status");
+    Journal::Fingerprint fp;
+    fp.emplace_back("system", fs::absolute(systemFile).string());
     for (const auto& c : loaded.structure.components) {
-        const auto& md = cache.get(c.resolvedSource)->description();
-        if (md.find("preOrificeDiameter") != nullptr) {
-            orificeComponents.push_back(c.name);
+        fp.emplace_back("fmu " + c.name, cache.get(c.resolvedSource)->description().guid);
+    }
+    fp.emplace_back("step_s", number(settings.algorithm.step_s));
+    fp.emplace_back("coupling",
+                    settings.algorithm.coupling == Coupling::jacobi ? "jacobi" : "gauss-seidel");
+    fp.emplace_back("order", fmt::format("{}", fmt::join(settings.algorithm.order, ",")));
+    fp.emplace_back("extrapolate_inputs", settings.algorithm.extrapolateInputs ? "yes" : "no");
+    fp.emplace_back("static_equilibrium", settings.staticEquilibrium ? "yes" : "no");
+    fp.emplace_back("stop_time_s",
+                    settings.stopTime_s ? number(*settings.stopTime_s) : std::string("default"));
+    fp.emplace_back("columns", fmt::format("{}", fmt::join(columns, ",")));
+    fp.emplace_back("points", fmt::format("{}", points.size()));
+    for (std::size_t i = 0; i < points.size(); ++i) {
+        std::string a;
+        for (const auto& x : points[i].assignments) {
+            a += fmt::format("{}{}.{}={}", a.empty() ? "" : ";", x.component, x.variable, x.value);
         }
-        if (md.find("groundVelocityAmplitude") != nullptr) {
-            velocityComponents.push_back(c.name);
+        fp.emplace_back(fmt::format("point {}", i), a);
+    }
+
+    PointPlan plan;
+    plan.structure = &loaded.structure;
+    plan.cache = &cache;
+    plan.sink = sink;
+    plan.settings = settings;
+    for (const auto& p : points) {
+        plan.points.push_back(p.assignments);
+    }
+    plan.metrics = study.metrics;
+    plan.fingerprint = Journal::text(fp);
+
+    if (ro.threads == 0) {
+        ro.threads = cluster != nullptr ? 1 : std::max(1u, std::thread::hardware_concurrency());
+    }
+    ExecOptions eo;
+    eo.threads = std::min<std::size_t>(ro.threads, std::max<std::size_t>(1, points.size()));
+    eo.pointTimeout_s = ro.pointTimeout_s;
+    if (!root) {
+        executePoints(plan, eo, {}, cluster, {}, {});
+        return 0;
+    }
+
+    // Ride-sweep shape: the table, optima.json and the figure of Fig. 15.
+    std::optional<std::size_t> orificeCol, velocityCol, rmsCol;
+    for (std::size_t i = 0; i < study.parameters.size(); ++i) {
+        if (study.parameters[i].column == "pre_orifice_mm") {
+            orificeCol = i;
+        }
+        if (study.parameters[i].column == "ground_velocity_m_s") {
+            velocityCol = i;
         }
     }
-    if (orificeComponents.empty() || velocityComponents.empty()) {
-        throw Error(
-            fmt::format("{}: a sweep needs components with preOrificeDiameter and "
-                        "groundVelocityAmplitude",
-                        file.string()));
-    }
-    std::vector<RidePoint> points;
-    std::vector<std::vector<Assignment>> assignments;
-    for (const double v : velocities) {
-        for (const double d : orifices) {
-            points.push_back({d, v});
-            std::vector<Assignment> a = common;
-            for (const auto& c : orificeComponents) {
-                a.push_back({c, "preOrificeDiameter", fmt::format("{}", d * 1e-3)});
-            }
-            for (const auto& c : velocityComponents) {
-                a.push_back({c, "groundVelocityAmplitude", fmt::format("{}", v)});
-            }
-            assignments.push_back(std::move(a));
+    for (std::size_t i = 0; i < study.metrics.size(); ++i) {
+        if (study.metrics[i].name == "wk_rms_m_s2") {
+            rmsCol = i;
         }
     }
-    if (threads == 0) {
-        threads = std::max(1u, std::thread::hardware_concurrency());
+    const bool ride = orificeCol && velocityCol && rmsCol && study.parameters.size() == 2;
+    auto label = [&](std::size_t i) {
+        if (ride) {
+            return fmt::format("pre-orifice {} mm, ground velocity {} m/s",
+                               points[i].values[*orificeCol], points[i].values[*velocityCol]);
+        }
+        std::string s = fmt::format("point {} (", i);
+        for (std::size_t k = 0; k < study.parameters.size(); ++k) {
+            s += fmt::format("{}{} = {}", k ? ", " : "", study.parameters[k].column,
+                             number(points[i].values[k]));
+        }
+        return s + ")";
+    };
+
+    const fs::path dir(ro.outDir);
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    Journal journal(dir / "journal.tsv", fp, ro.resume, points.size());
+    std::vector<std::optional<PointResult>> results(points.size());
+    std::vector<bool> done(points.size(), false);
+    for (const auto& [i, r] : journal.previous()) {
+        results[i] = r;
+        done[i] = true;
     }
+    const std::size_t resumed = journal.previous().size();
+    const std::size_t toRun = points.size() - resumed;
+    if (ro.resume) {
+        std::fputs(fmt::format("resume: {} of {} points already in {}, {} to run\n", resumed,
+                               points.size(), (dir / "journal.tsv").string(), toRun)
+                       .c_str(),
+                   err);
+    }
+
     const bool tty = isatty(fileno(err)) != 0;
     const auto started = Clock::now();
-    auto progress = [&](std::size_t done, std::size_t total, std::size_t index,
-                        const SweepOutcome& outcome) {
+    std::size_t finished = 0;
+    auto onResult = [&](const PointResult& r) {
+        journal.append(r);
+        results[r.index] = r;
+        ++finished;
         const double elapsed = std::chrono::duration<double>(Clock::now() - started).count();
-        const double eta = elapsed / static_cast<double>(done) * static_cast<double>(total - done);
-        const auto& p = points[index];
+        const double eta =
+            elapsed / static_cast<double>(finished) * static_cast<double>(toRun - finished);
         if (tty) {
             const int width = 30;
-            const int filled = static_cast<int>(width * done / total);
+            const int filled = static_cast<int>(width * finished / toRun);
             std::fputs(fmt::format("\r[{}{}] {}/{} {:3}%  elapsed {}  ETA {} ",
                                    std::string(static_cast<std::size_t>(filled), '#'),
-                                   std::string(static_cast<std::size_t>(width - filled), '.'), done,
-                                   total, 100 * done / total, duration(elapsed),
-                                   done == total ? duration(0) : duration(eta))
+                                   std::string(static_cast<std::size_t>(width - filled), '.'),
+                                   finished, toRun, 100 * finished / toRun, duration(elapsed),
+                                   finished == toRun ? duration(0) : duration(eta))
                            .c_str(),
                        err);
-            if (done == total) {
+            if (finished == toRun) {
                 std::fputs("\n", err);
             }
         } else {
-            std::fputs(
-                fmt::format("point {}/{}: pre-orifice {} mm, ground velocity {} m/s: {} "
-                            "(elapsed {}, ETA {})\n",
-                            done, total, p.preOrifice_mm, p.groundVelocity_m_s,
-                            outcome.ok ? fmt::format("rms {:.4f} m/s^2", outcome.metrics.wkRms_m_s2)
-                                       : "failed: " + outcome.error,
-                            duration(elapsed), duration(eta))
-                    .c_str(),
-                err);
+            std::string what = "failed: " + r.error;
+            if (r.state == PointResult::State::ok) {
+                what = rmsCol ? fmt::format("rms {:.4f} m/s^2",
+                                            std::strtod(r.cells[*rmsCol].c_str(), nullptr))
+                              : "ok";
+            }
+            std::fputs(fmt::format("point {}/{}: {}: {} (elapsed {}, ETA {})\n", finished, toRun,
+                                   label(r.index), what, duration(elapsed), duration(eta))
+                           .c_str(),
+                       err);
         }
         std::fflush(err);
     };
-    const auto outcomes =
-        runSweep(loaded.structure, cache, sink, settings, assignments, threads, progress);
+    auto onNote = [&](const std::string& note) {
+        std::fputs(fmt::format("{}hsu-cosim: {}\n", tty ? "\n" : "", note).c_str(), err);
+        std::fflush(err);
+    };
+    if (toRun > 0) {
+        executePoints(plan, eo, done, cluster, onResult, onNote);
+    }
     const double wall = std::chrono::duration<double>(Clock::now() - started).count();
-    const bool interrupted = interruptFlag().load();
 
-    const fs::path dir(outDir);
-    const auto optima = sweepOptima(points, outcomes);
-    writeTextFile(dir / "sweep.csv", sweepCsv(points, outcomes));
-    writeTextFile(dir / "optima.json", optimaJson(optima));
+    // sweep.csv: every finished point in point order (all of them unless interrupted).
+    std::vector<std::size_t> notRun;
+    std::string csv = fmt::format("{}\n", fmt::join(columns, ","));
+    std::vector<RidePoint> ridePoints;
+    std::vector<SweepOutcome> outcomes;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+        if (!results[i]) {
+            notRun.push_back(i);
+            continue;
+        }
+        const auto& r = *results[i];
+        for (const double v : points[i].values) {
+            csv += number(v) + ",";
+        }
+        if (r.state == PointResult::State::ok && r.cells.size() == study.metrics.size()) {
+            for (const auto& c : r.cells) {
+                csv += c + ",";
+            }
+            csv += "ok\n";
+        } else {
+            csv += std::string(study.metrics.size(), ',') + csvField("failed: " + r.error) + "\n";
+        }
+        if (ride) {
+            ridePoints.push_back({points[i].values[*orificeCol], points[i].values[*velocityCol]});
+            SweepOutcome o;
+            o.ok = r.state == PointResult::State::ok;
+            o.error = r.error;
+            if (o.ok) {
+                o.metrics.wkRms_m_s2 = std::strtod(r.cells[*rmsCol].c_str(), nullptr);
+            }
+            outcomes.push_back(std::move(o));
+        }
+    }
+    writeTextFile(dir / "sweep.csv", csv);
+    std::vector<VelocityOptimum> optima;
+    if (ride) {
+        optima = sweepOptima(ridePoints, outcomes);
+        writeTextFile(dir / "optima.json", optimaJson(optima));
+    }
     JsonWriter j;
     j.beginObject();
-    j.key("command").value("sweep");
-    j.key("system").value(fs::absolute(file).string());
+    j.key("command").value(ro.command);
+    if (!study.file.empty()) {
+        j.key("study").value(fs::absolute(study.file).string());
+    }
+    j.key("system").value(fs::absolute(systemFile).string());
     writeFmusJson(j, loaded.structure, cache);
     writeAssignmentsJson(j, common);
     writeAlgorithmJson(j, settings);
-    j.key("threads").value(threads);
+    j.key("threads").value(eo.threads);
+    j.key("ranks").value(ranks);
+    j.key("point_timeout_s").value(ro.pointTimeout_s);
     j.key("points").value(points.size());
+    j.key("resumed_points").value(resumed);
+    j.key("not_run").beginArray();
+    for (const std::size_t i : notRun) {
+        j.value(i);
+    }
+    j.endArray();
     j.key("wall_time_s").value(wall);
     j.endObject();
     writeTextFile(dir / "sweep.json", j.str());
 
-    std::fputs(sweepTable(points, outcomes, optima).c_str(), out);
-    std::fputs(fmt::format("{} points on {} thread(s) in {:.1f} s wall time\n", points.size(),
-                           threads, wall)
+    if (ride) {
+        std::fputs(sweepTable(ridePoints, outcomes, optima).c_str(), out);
+    }
+    std::fputs(fmt::format("{} points ({} run now) on {} rank(s) x {} thread(s) in {:.1f} s wall "
+                           "time\n",
+                           points.size(), finished, ranks, eo.threads, wall)
                    .c_str(),
                out);
-    std::fputs(fmt::format("table:  {}\noptima: {}\n", (dir / "sweep.csv").string(),
-                           (dir / "optima.json").string())
-                   .c_str(),
-               out);
-    if (interrupted) {
-        std::fputs("hsu-cosim: interrupted: the files hold the points finished so far\n", err);
+    std::fputs(fmt::format("table:  {}\n", (dir / "sweep.csv").string()).c_str(), out);
+    if (ride) {
+        std::fputs(fmt::format("optima: {}\n", (dir / "optima.json").string()).c_str(), out);
+    }
+    if (!notRun.empty()) {
+        std::fputs(fmt::format("hsu-cosim: interrupted: {} of {} points did not run (points {}); "
+                               "sweep.csv holds the {} finished; run the same command with "
+                               "--resume to do the rest\n",
+                               notRun.size(), points.size(), compactList(notRun),
+                               points.size() - notRun.size())
+                       .c_str(),
+                   err);
         return 130;
     }
     int rc = 0;
-    if (!noPlot) {
+    if (ride && !ro.noPlot) {
         const fs::path png = dir / "ride-sweep.png";
-        std::error_code ec;
         if (inst.python.find('/') != std::string::npos && !fs::exists(inst.python, ec)) {
             throw Error(
                 fmt::format("cannot draw {}: Python '{}' not found (run tools/setup.sh "
@@ -636,23 +784,95 @@ int commandSweep(const std::optional<std::string>& systemFile, const CommonOptio
     }
     std::size_t failed = 0;
     std::string first;
-    for (std::size_t i = 0; i < outcomes.size(); ++i) {
-        if (!outcomes[i].ok) {
+    for (std::size_t i = 0; i < points.size(); ++i) {
+        if (results[i]->state != PointResult::State::ok) {
             if (failed++ == 0) {
-                first = fmt::format("pre-orifice {} mm, ground velocity {} m/s: {}",
-                                    points[i].preOrifice_mm, points[i].groundVelocity_m_s,
-                                    outcomes[i].error);
+                first = fmt::format("{}: {}", label(i), results[i]->error);
             }
         }
     }
     if (failed > 0) {
         std::fputs(fmt::format("hsu-cosim: {} of {} points failed; first: {}\n", failed,
-                               outcomes.size(), first)
+                               points.size(), first)
                        .c_str(),
                    err);
         rc = 2;
     }
     return rc;
+}
+
+// The components that have a variable (for the sweep's two quantities).
+int commandSweep(const std::optional<std::string>& systemFile, const CommonOptions& o,
+                 const std::string& orificeList, const std::string& velocityList,
+                 const StudyRunOptions& ro, Cluster* cluster, std::FILE* out, std::FILE* err) {
+    const Installation inst = Installation::detect();
+    const fs::path file = systemFile ? fs::path(*systemFile) : inst.rideSsd;
+    const LoadedSystem loaded = loadSystem(file, searchDirs(inst, o));
+    FmuCache cache;
+    auto sink = std::make_shared<LogSink>(err, o.verbose ? fmi2OK : fmi2Warning);
+    const RunSettings settings = o.settings(1);
+    const auto common = expandSets(loaded.structure, cache, o.sets);
+
+    Study study;
+    study.name = "sweep";
+    StudyParameter orifice;
+    orifice.variable = "preOrificeDiameter";
+    orifice.column = "pre_orifice_mm";
+    orifice.scale = 1e-3;
+    orifice.values = parseList(orificeList, "--orifice-mm");
+    StudyParameter velocity;
+    velocity.variable = "groundVelocityAmplitude";
+    velocity.column = "ground_velocity_m_s";
+    velocity.values = parseList(velocityList, "--ground-velocity");
+    for (const auto& c : loaded.structure.components) {
+        const auto& md = cache.get(c.resolvedSource)->description();
+        if (md.find("preOrificeDiameter") != nullptr) {
+            orifice.components.push_back(c.name);
+        }
+        if (md.find("groundVelocityAmplitude") != nullptr) {
+            velocity.components.push_back(c.name);
+        }
+    }
+    if (orifice.components.empty() || velocity.components.empty()) {
+        throw Error(
+            fmt::format("{}: a sweep needs components with preOrificeDiameter and "
+                        "groundVelocityAmplitude",
+                        file.string()));
+    }
+    study.parameters = {orifice, velocity};
+    for (const auto& m : Study::rideMetrics()) {
+        study.metrics.push_back({m, 0, std::nullopt});
+    }
+    return runStudy(inst, file, loaded, cache, study, common, settings, ro, cluster, out, err,
+                    sink);
+}
+
+int commandStudy(const std::optional<std::string>& studyFile, const CommonOptions& o,
+                 const StudyRunOptions& ro, Cluster* cluster, std::FILE* out, std::FILE* err) {
+    const Installation inst = Installation::detect();
+    const fs::path sfile = studyFile ? fs::path(*studyFile) : inst.defaultStudy;
+    Study study = readStudy(sfile);
+    const fs::path file = study.system ? *study.system : inst.rideSsd;
+    const LoadedSystem loaded = loadSystem(file, searchDirs(inst, o));
+    FmuCache cache;
+    bindStudy(study, loaded.structure, cache);
+    auto sink = std::make_shared<LogSink>(err, o.verbose ? fmi2OK : fmi2Warning);
+    CommonOptions oo = o;
+    if (!oo.stopTime_s && study.stopTime_s) {
+        oo.stopTime_s = study.stopTime_s;
+    }
+    if (study.step_s && o.step_s == CommonOptions{}.step_s) {
+        oo.step_s = *study.step_s;
+    }
+    const RunSettings settings = oo.settings(1);
+    std::vector<std::string> sets;
+    for (const auto& s : study.set) {
+        sets.push_back(s.name + "=" + s.value);
+    }
+    sets.insert(sets.end(), o.sets.begin(), o.sets.end());
+    const auto common = expandSets(loaded.structure, cache, sets);
+    return runStudy(inst, file, loaded, cache, study, common, settings, ro, cluster, out, err,
+                    sink);
 }
 
 }  // namespace
@@ -687,19 +907,44 @@ int runCli(int argc, char** argv, std::FILE* out, std::FILE* err) {
     std::optional<std::string> sweepSystem;
     std::string orifices = "1:8:0.5";
     std::string velocities = "0.2,0.3,0.4,0.5";
-    std::size_t threads = 0;
-    std::string sweepOut = "out/sweep";
-    bool noPlot = false;
+    StudyRunOptions sweepRun;
+    sweepRun.command = "sweep";
+    sweepRun.outDir = "out/sweep";
     auto* sweep =
         app.add_subcommand("sweep", "the ride sweep: orifice x ground velocity (Fig. 15)");
     sweep->add_option("system", sweepSystem, "SYSTEM.ssd or .ssp (default: the built-in vehicle)");
     sweep->add_option("--orifice-mm", orifices, "pre-orifice diameters, mm (default 1:8:0.5)");
     sweep->add_option("--ground-velocity", velocities,
                       "ground velocity amplitudes, m/s (default 0.2,0.3,0.4,0.5)");
-    sweep->add_option("--threads", threads, "points in parallel (default: all cores)");
-    sweep->add_option("--out", sweepOut, "output folder (default out/sweep)");
-    sweep->add_flag("--no-plot", noPlot, "do not draw ride-sweep.png");
+    auto addRunOptions = [](CLI::App* cmd, StudyRunOptions& ro) {
+        cmd->add_option("--threads", ro.threads,
+                        "points in parallel per process (default: all cores; 1 per rank under "
+                        "mpirun)");
+        cmd->add_option("--out", ro.outDir, "output folder (default out/" + ro.command + ")");
+        cmd->add_flag("--no-plot", ro.noPlot, "do not draw ride-sweep.png");
+        cmd->add_flag("--resume", ro.resume,
+                      "run only the points missing from OUT/journal.tsv (an interrupted run "
+                      "of the same grid and settings)");
+        cmd->add_option("--point-timeout", ro.pointTimeout_s,
+                        "seconds a point may run before it is failed (default 0: no limit)")
+            ->check(CLI::NonNegativeNumber);
+    };
+    addRunOptions(sweep, sweepRun);
     sweepOptions.add(sweep);
+
+    CommonOptions studyOptions;
+    std::optional<std::string> studyFile;
+    StudyRunOptions studyRun;
+    studyRun.command = "study";
+    studyRun.outDir = "out/study";
+    auto* study = app.add_subcommand(
+        "study",
+        "a study file (TOML): parameters over any FMU variable, lists, ranges, Latin "
+        "hypercube, metrics");
+    study->add_option("file", studyFile,
+                      "STUDY.toml (default: the shipped ride_sweep.toml, the paper's grid)");
+    addRunOptions(study, studyRun);
+    studyOptions.add(study);
 
     try {
         app.parse(argc, argv);
@@ -720,9 +965,31 @@ int runCli(int argc, char** argv, std::FILE* out, std::FILE* err) {
             return commandSimulate(simSystem, simOptions, simOut, outputInterval, simVariables,
                                    stepThreads, out, err);
         }
-        if (*sweep) {
-            return commandSweep(sweepSystem, sweepOptions, orifices, velocities, threads, sweepOut,
-                                noPlot, out, err);
+        if (*sweep || *study) {
+            std::unique_ptr<Cluster> cluster = Cluster::fromEnvironment();
+            if (cluster == nullptr && !Cluster::available() &&
+                (std::getenv("OMPI_COMM_WORLD_SIZE") != nullptr ||
+                 std::getenv("PMI_SIZE") != nullptr)) {
+                throw Error(
+                    "started by mpirun, but this hsu-cosim was built without MPI "
+                    "(configure with HSU_WITH_MPI=ON and libopenmpi-dev installed)");
+            }
+            if (cluster != nullptr && cluster->rank() != 0) {
+                // A worker rank: errors go to rank 0 (which reports them), not to the screen.
+                try {
+                    return *sweep ? commandSweep(sweepSystem, sweepOptions, orifices, velocities,
+                                                 sweepRun, cluster.get(), out, err)
+                                  : commandStudy(studyFile, studyOptions, studyRun, cluster.get(),
+                                                 out, err);
+                } catch (const std::exception& e) {
+                    cluster->send(0, 6, e.what());  // engine's kFail
+                    return 1;
+                }
+            }
+            return *sweep
+                       ? commandSweep(sweepSystem, sweepOptions, orifices, velocities, sweepRun,
+                                      cluster.get(), out, err)
+                       : commandStudy(studyFile, studyOptions, studyRun, cluster.get(), out, err);
         }
     } catch (const std::exception& e) {
         std::string line = e.what();

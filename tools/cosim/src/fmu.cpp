@@ -269,7 +269,11 @@ void Instance::exitInitializationMode() {
 
 void Instance::doStep(double time_s, double step_s) {
     time_s_ = time_s;
-    check(fmu_->api().doStep(component_, time_s, step_s, fmi2True), "fmi2DoStep");
+    doStepTime_s_.store(time_s, std::memory_order_relaxed);
+    inDoStep_.store(true, std::memory_order_release);
+    const fmi2Status status = fmu_->api().doStep(component_, time_s, step_s, fmi2True);
+    inDoStep_.store(false, std::memory_order_release);
+    check(status, "fmi2DoStep");
     time_s_ = time_s + step_s;
 }
 

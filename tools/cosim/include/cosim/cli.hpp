@@ -32,6 +32,7 @@ struct Installation {
     std::vector<std::filesystem::path> fmuDirs;
     std::string python;
     std::filesystem::path plotScript;
+    std::filesystem::path defaultStudy;  ///< ride_sweep.toml next to the binary
     static Installation detect();
 };
 

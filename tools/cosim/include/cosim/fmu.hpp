@@ -2,6 +2,7 @@
 // instances (RAII wrappers around fmi2Component with a logger and checked calls).
 #pragma once
 
+#include <atomic>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
@@ -161,6 +162,9 @@ class Instance {
     enum class State { instantiated, initialisation, stepping, terminated };
     State state() const { return state_; }
     double time() const { return time_s_; }
+    /// For a watchdog on another thread: true while fmi2DoStep runs, and the step's start time.
+    bool inDoStep() const { return inDoStep_.load(std::memory_order_acquire); }
+    double doStepTime() const { return doStepTime_s_.load(std::memory_order_acquire); }
 
   private:
     struct Env {
@@ -181,6 +185,8 @@ class Instance {
     fmi2Component component_ = nullptr;
     State state_ = State::instantiated;
     double time_s_ = 0.0;
+    std::atomic<bool> inDoStep_{false};
+    std::atomic<double> doStepTime_s_{0.0};
 };
 
 }  // namespace cosim
