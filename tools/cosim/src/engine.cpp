@@ -485,7 +485,10 @@ void executePoints(const PointPlan& plan, const ExecOptions& options, const std:
         }
         inFlight[k].clear();
         if (onNote) {
-            onNote(fmt::format("rank {} {}; {} point(s) it had re-queued", rank, why, n));
+            onNote(stopping ? fmt::format("rank {} {}", rank, why)
+                            : fmt::format("rank {} {}; its {} running point(s) go to other "
+                                          "ranks",
+                                          rank, why, n));
         }
     };
     while (remaining > 0) {
@@ -562,8 +565,9 @@ void executePoints(const PointPlan& plan, const ExecOptions& options, const std:
                 running = running || (alive[static_cast<std::size_t>(r)] &&
                                       !inFlight[static_cast<std::size_t>(r)].empty());
             }
-            if (!running ||
-                std::chrono::duration<double>(Clock::now() - stoppedAt).count() > 30.0) {
+            // A rank that does not answer within seconds is gone (mpirun kills the job when
+            // a rank dies): write what we have while we still can.
+            if (!running || std::chrono::duration<double>(Clock::now() - stoppedAt).count() > 3.0) {
                 break;
             }
         }
