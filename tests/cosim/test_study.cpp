@@ -403,6 +403,118 @@ values = [-1, 0.25]
     EXPECT_NE(read("m3/sweep.json").find("\"ranks\": 3"), std::string::npos);
 }
 
+TEST_F(CosimStudy, MpiRankThatCannotRunIsReportedAndTheOthersDoItsShare) {
+    if (std::string(COSIM_TEST_MPIEXEC).empty()) {
+        GTEST_SKIP() << "built without MPI (HSU_WITH_MPI=OFF or libopenmpi-dev missing)";
+    }
+    const fs::path good = study("good.toml", kGrid);
+    writeText(box_->in("nofmu.toml"), "[study]\nsystem = \"missing.ssd\"\n" + std::string(kGrid));
+    const fs::path other = study("other.toml", std::string(kGrid) + "[set]\n\"body.mass\" = 2\n");
+    const std::string exe = quote(COSIM_TEST_HSU_COSIM);
+    const std::string out = " --out " + quote((box_->root() / "m").string());
+    ASSERT_EQ(shell(cosim("study " + quote(good.string()) + " --threads 1 --out " +
+                              quote((box_->root() / "t").string()),
+                          "t.log")),
+              0);
+    // MPMD: rank 0 is fine; rank 1 cannot load its system; rank 2 has another study.
+    ASSERT_EQ(
+        shell(quote(COSIM_TEST_MPIEXEC) + " --oversubscribe -n 1 " + exe + " study " +
+              quote(good.string()) + out + " : -n 1 " + exe + " study " +
+              quote(box_->in("nofmu.toml").string()) + out + " : -n 1 " + exe + " study " +
+              quote(other.string()) + out + " > " + quote(box_->in("m.log").string()) + " 2>&1"),
+        0)
+        << read("in/m.log");
+    const std::string log = read("in/m.log");
+    EXPECT_NE(log.find("rank 1 cannot run points: "), std::string::npos) << log;
+    EXPECT_NE(log.find("missing.ssd: no such file"), std::string::npos) << log;
+    EXPECT_NE(log.find("rank 2 has a different study"), std::string::npos) << log;
+    EXPECT_EQ(read("m/sweep.csv"), read("t/sweep.csv"));
+    EXPECT_EQ(lines(read("m/sweep.csv")), 10u);
+}
+
+// The pid of the process with OMPI_COMM_WORLD_RANK=rank whose command line holds `marker`.
+std::optional<pid_t> rankPid(int rank, const std::string& marker) {
+    for (const auto& e : fs::directory_iterator("/proc")) {
+        const std::string name = e.path().filename().string();
+        if (name.find_first_not_of("0123456789") != std::string::npos) {
+            continue;
+        }
+        std::string cmd = readAll(e.path() / "cmdline");
+        std::replace(cmd.begin(), cmd.end(), '\0', ' ');
+        if (cmd.find(marker) == std::string::npos || cmd.find("mpirun") != std::string::npos) {
+            continue;
+        }
+        std::string env = readAll(e.path() / "environ");
+        std::replace(env.begin(), env.end(), '\0', '\n');
+        if (("\n" + env).find(fmt::format("\nOMPI_COMM_WORLD_RANK={}\n", rank)) !=
+            std::string::npos) {
+            return static_cast<pid_t>(std::stol(name));
+        }
+    }
+    return std::nullopt;
+}
+
+TEST_F(CosimStudy, MpiRankKilledKeepsFinishedPointsAndResumeCompletesTheTable) {
+    if (std::string(COSIM_TEST_MPIEXEC).empty()) {
+        GTEST_SKIP() << "built without MPI (HSU_WITH_MPI=OFF or libopenmpi-dev missing)";
+    }
+    const fs::path f = study("long.toml", R"(
+[settings]
+step = 1e-5
+
+[[parameter]]
+variable = "coupler.stiffness"
+range = "10:200:10"
+
+[metrics]
+collect = ["body.x", "coupler.force1"]
+)");
+    const std::string out = (box_->root() / "killed").string();
+    const pid_t mpirun = spawn({COSIM_TEST_MPIEXEC, "--oversubscribe", "-n", "3",
+                                COSIM_TEST_HSU_COSIM, "study", f.string(), "--out", out},
+                               box_->in("k.log"));
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    std::optional<pid_t> victim;
+    while (std::chrono::steady_clock::now() < deadline) {
+        if (!victim) {
+            victim = rankPid(2, out);
+        }
+        if (victim && fs::exists(out + "/journal.tsv") &&
+            lines(readAll(out + "/journal.tsv")) > 1 + 11 + 20 + 1) {
+            break;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    ASSERT_TRUE(victim.has_value());
+    kill(*victim, SIGKILL);  // rank 2 dies: Open MPI aborts the job
+    int status = 0;
+    waitpid(mpirun, &status, 0);
+    EXPECT_FALSE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << read("in/k.log");
+    std::size_t kept = 0;
+    {
+        const std::string journal = readAll(out + "/journal.tsv");
+        std::size_t at = 0;
+        while ((at = journal.find("\nR\t", at + 1)) != std::string::npos) {
+            ++kept;
+        }
+    }
+    EXPECT_GE(kept, 2u);
+    EXPECT_LT(kept, 20u) << "finished before the kill: test too fast";
+    // Resume on 2 ranks: the rest, and the table of an uninterrupted threaded run.
+    ASSERT_EQ(shell(quote(COSIM_TEST_MPIEXEC) + " --oversubscribe -n 2 " +
+                    cosim("study " + quote(f.string()) + " --resume --out " + quote(out), "r.log")),
+              0)
+        << read("in/r.log");
+    EXPECT_NE(read("in/r.log").find(fmt::format("resume: {} of 20 points already", kept)),
+              std::string::npos)
+        << read("in/r.log");
+    ASSERT_EQ(shell(cosim("study " + quote(f.string()) + " --threads 2 --out " +
+                              quote((box_->root() / "full").string()),
+                          "full.log")),
+              0);
+    EXPECT_EQ(readAll(out + "/sweep.csv"), read("full/sweep.csv"));
+}
+
 TEST_F(CosimStudy, MpiRideSweepIsByteIdenticalToTheThreadedSweep) {
     if (std::string(COSIM_TEST_MPIEXEC).empty()) {
         GTEST_SKIP() << "built without MPI (HSU_WITH_MPI=OFF or libopenmpi-dev missing)";

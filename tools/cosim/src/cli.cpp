@@ -982,8 +982,10 @@ int runCli(int argc, char** argv, std::FILE* out, std::FILE* err) {
                                   : commandStudy(studyFile, studyOptions, studyRun, cluster.get(),
                                                  out, err);
                 } catch (const std::exception& e) {
+                    // Rank 0 reports it and runs the points elsewhere; its exit code is the
+                    // job's (a non-zero one here would make mpirun call the job failed).
                     cluster->send(0, 6, e.what());  // engine's kFail
-                    return 1;
+                    return 0;
                 }
             }
             return *sweep
