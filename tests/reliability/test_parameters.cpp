@@ -149,6 +149,8 @@ void checkRealParameters(FmuUnderTest& f, const Cases& legal, const Cases& gaps)
     }
     testing::Test::RecordProperty("refused", refused);
     testing::Test::RecordProperty("accepted", accepted);
+    std::printf("%s: %d Real parameter values tried, %d refused by name, %d accepted\n",
+                f.id.c_str(), refused + accepted, refused, accepted);
 }
 
 }  // namespace
@@ -172,24 +174,7 @@ TEST(ReliabilityParameters, HsuRealParameters) {
         {"valveSecondStagePressure", "absurd"},
         {"valveCrackPressure", "absurd"},
     };
-    const Cases gaps = {
-        // no upper limits: 1e300 kg/m3, m, N/m, Pa accepted
-        {"oilDensity", "absurd"},
-        {"oilLength1", "absurd"},
-        {"gasLength", "absurd"},
-        {"valveSpringRate", "absurd"},
-        {"valveSecondStageSpringRate", "absurd"},
-        {"valveMaxLift", "absurd"},
-        {"laminarPressureDrop", "absurd"},
-        {"armLength", "absurd"},
-        {"stopStiffness", "absurd"},
-        // a second stage below the crack pressure (P2nd = 0 < Psp) is accepted
-        {"valveSecondStagePressure", "zero"},
-        // refused, but the message names a NaN chamber volume, not pistonDiameter
-        {"pistonDiameter", "absurd"},
-        // refused, but the message blames oilLength1 (x_max = 8e299 m), not crankLength
-        {"crankLength", "absurd"},
-    };
+    const Cases gaps = {};  // HsuParameters::validate() has upper limits (all named)
     checkRealParameters(hsu(), legal, gaps);
 }
 
@@ -201,22 +186,8 @@ TEST(ReliabilityParameters, HullRealParameters) {
         {"staticWheelTravel", "zero"},        // at full rebound statically
         {"driverPosition", "zero"},           // the driver above the centre of gravity
         {"driverPosition", "negative"},       // behind it, still between the stations
-        {"rmsStartTime", "absurd"},           // the metrics never start counting
-        {"sweepDuration", "absurd"},          // a sweep that never reaches f1
-        {"vehicleSpeed", "absurd"},           // the limit of no station delays
     };
-    const Cases gaps = {
-        // no upper limits: 1e300 m/s, Hz, kg, kg m2, N/m, N s/m, m, m/s2 accepted
-        {"groundVelocityAmplitude", "absurd"},
-        {"sweepStopFrequency", "absurd"},
-        {"sprungMass", "absurd"},
-        {"pitchInertia", "absurd"},
-        {"unsprungMass", "absurd"},
-        {"trackStiffness", "absurd"},
-        {"trackDamping", "absurd"},
-        {"wheelTravelMax", "absurd"},
-        {"gravity", "absurd"},
-    };
+    const Cases gaps = {};  // VehicleParameters::validate() has upper limits for every field
     checkRealParameters(hull(), legal, gaps);
 }
 

@@ -1,7 +1,10 @@
 // VehicleParameters::validate(): defaults pass, every bad field is named in the message.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <functional>
+#include <limits>
+#include <set>
 #include <stdexcept>
 #include <string>
 
@@ -66,6 +69,84 @@ TEST(VehicleCoreParameters, EachBadFieldIsNamed) {
     expectRejected([](auto& p) { p.terrainMode = static_cast<vehicle::TerrainMode>(0); },
                    "terrainMode");
     expectRejected([](auto& p) { p.rmsStartTime = -1.0; }, "rmsStartTime");
+}
+
+// Every Real field at NaN, ±inf, 0, −|default|, 1e300 (a typo) and −1e300: refused naming the
+// field, except the values listed as legal for it.
+TEST(VehicleCoreParameters, EveryFieldAtEveryBadValueClass) {
+    struct Field {
+        const char* name;
+        double VehicleParameters::*member;
+        std::set<std::string> legal;  // value classes that are physically legal
+    };
+    const Field fields[] = {
+        {"sprungMass", &VehicleParameters::sprungMass, {}},
+        {"pitchInertia", &VehicleParameters::pitchInertia, {}},
+        {"unsprungMass", &VehicleParameters::unsprungMass, {}},
+        {"trackStiffness", &VehicleParameters::trackStiffness, {}},
+        {"trackDamping", &VehicleParameters::trackDamping, {"zero"}},  // undamped track
+        {"gravity", &VehicleParameters::gravity, {}},
+        {"wheelTravelMax", &VehicleParameters::wheelTravelMax, {}},
+        // between the rear and front stations: above the centre of gravity, or behind it
+        {"driverPosition", &VehicleParameters::driverPosition, {"zero", "negative"}},
+        {"staticWheelTravel", &VehicleParameters::staticWheelTravel, {"zero"}},  // full rebound
+        {"groundVelocityAmplitude", &VehicleParameters::groundVelocityAmplitude, {"zero"}},
+        {"vehicleSpeed", &VehicleParameters::vehicleSpeed, {}},
+        {"sweepStartFrequency", &VehicleParameters::sweepStartFrequency, {}},
+        {"sweepStopFrequency", &VehicleParameters::sweepStopFrequency, {}},
+        {"sweepDuration", &VehicleParameters::sweepDuration, {}},
+        {"rmsStartTime", &VehicleParameters::rmsStartTime, {"zero"}},  // count from the start
+    };
+    const double inf = std::numeric_limits<double>::infinity();
+    int tried = 0;
+    for (const auto& f : fields) {
+        const double start = VehicleParameters{}.*f.member;
+        const std::pair<const char*, double> classes[] = {
+            {"NaN", std::numeric_limits<double>::quiet_NaN()},
+            {"+inf", inf},
+            {"-inf", -inf},
+            {"zero", 0.0},
+            {"negative", start != 0.0 ? -std::abs(start) : -1.0},
+            {"absurd", 1e300},
+            {"-absurd", -1e300}};
+        for (const auto& [label, value] : classes) {
+            SCOPED_TRACE(std::string(f.name) + " = " + label);
+            ++tried;
+            VehicleParameters p;
+            p.*f.member = value;
+            if (f.legal.count(label)) {
+                EXPECT_NO_THROW(p.validate());
+                continue;
+            }
+            expectRejected([&](auto& q) { q.*f.member = value; }, f.name);
+        }
+    }
+    // the station positions (each must stay finite and within 100 m)
+    for (std::size_t i : {std::size_t{0}, std::size_t{5}}) {
+        for (const double value :
+             {std::numeric_limits<double>::quiet_NaN(), inf, -inf, 1e300, -1e300}) {
+            ++tried;
+            expectRejected([&](auto& q) { q.stationPosition[i] = value; },
+                           "stationPosition[" + std::to_string(i + 1) + "]");
+        }
+    }
+    testing::Test::RecordProperty("valuesTried", tried);
+}
+
+// The upper limits are generous: ten times the defaults' scale passes.
+TEST(VehicleCoreParameters, LargeButPlausibleValuesPass) {
+    VehicleParameters p;
+    p.sprungMass = 2e5;
+    p.pitchInertia = 1e7;
+    p.unsprungMass = 5e3;
+    p.trackStiffness = 1e9;
+    p.trackDamping = 1e6;
+    p.gravity = 25.0;  // Jupiter
+    p.sweepStopFrequency = 1000.0;
+    p.sweepDuration = 3600.0;
+    p.rmsStartTime = 3000.0;
+    p.vehicleSpeed = 100.0;
+    EXPECT_NO_THROW(p.validate());
 }
 
 TEST(VehicleCoreParameters, InPhaseTerrainNeedsNoSpeed) {

@@ -26,20 +26,39 @@ void requireNonNegative(const char* field, double value) {
     }
 }
 
+// Upper limits: far beyond any tracked vehicle, they keep the states, forces and delays finite,
+// so that a typo (1e300 for 1e3) is named here rather than met as an overflow later.
+void requireAtMost(const char* field, double value, double limit, const char* unit) {
+    if (!(value <= limit)) {
+        fail(field, value, fmt::format("must be <= {:g} {}", limit, unit));
+    }
+}
+
 }  // namespace
 
 void VehicleParameters::validate() const {
     requirePositive("sprungMass", sprungMass);
+    requireAtMost("sprungMass", sprungMass, 1e7, "kg");
     requirePositive("pitchInertia", pitchInertia);
+    requireAtMost("pitchInertia", pitchInertia, 1e10, "kg*m^2");
     requirePositive("unsprungMass", unsprungMass);
+    requireAtMost("unsprungMass", unsprungMass, 1e6, "kg");
     requirePositive("trackStiffness", trackStiffness);
+    requireAtMost("trackStiffness", trackStiffness, 1e12, "N/m");
     requireNonNegative("trackDamping", trackDamping);
+    requireAtMost("trackDamping", trackDamping, 1e10, "N*s/m");
     requirePositive("gravity", gravity);
+    requireAtMost("gravity", gravity, 1e3, "m/s^2");
     requirePositive("wheelTravelMax", wheelTravelMax);
+    requireAtMost("wheelTravelMax", wheelTravelMax, 10.0, "m");
 
     for (std::size_t i = 0; i < kStations; ++i) {
         if (!std::isfinite(stationPosition[i])) {
             fail(fmt::format("stationPosition[{}]", i + 1), stationPosition[i], "must be finite");
+        }
+        if (!(std::abs(stationPosition[i]) <= 100.0)) {
+            fail(fmt::format("stationPosition[{}]", i + 1), stationPosition[i],
+                 "must lie within 100 m of the centre of gravity");
         }
         if (i > 0 && !(stationPosition[i] < stationPosition[i - 1])) {
             fail(fmt::format("stationPosition[{}]", i + 1), stationPosition[i],
@@ -80,20 +99,26 @@ void VehicleParameters::validate() const {
              "must be 1 (swept sine) or 2 (external)");
     }
     requireNonNegative("groundVelocityAmplitude", groundVelocityAmplitude);
+    requireAtMost("groundVelocityAmplitude", groundVelocityAmplitude, 100.0, "m/s");
     if (!inPhaseTerrain) {
         requirePositive("vehicleSpeed", vehicleSpeed);
     }
+    requireAtMost("vehicleSpeed", vehicleSpeed, 1e4, "m/s");
     requirePositive("sweepStartFrequency", sweepStartFrequency);
+    requireAtMost("sweepStartFrequency", sweepStartFrequency, 1e4, "Hz");
     if (!std::isfinite(sweepStopFrequency) || !(sweepStopFrequency > sweepStartFrequency)) {
         fail("sweepStopFrequency", sweepStopFrequency,
              fmt::format("must be finite and > sweepStartFrequency = {:.17g} Hz",
                          sweepStartFrequency));
     }
+    requireAtMost("sweepStopFrequency", sweepStopFrequency, 1e5, "Hz");
     requirePositive("sweepDuration", sweepDuration);
+    requireAtMost("sweepDuration", sweepDuration, 1e9, "s");
     if (sweepLaw != SweepLaw::logarithmic && sweepLaw != SweepLaw::linear) {
         fail("sweepLaw", static_cast<int>(sweepLaw), "must be 1 (logarithmic) or 2 (linear)");
     }
     requireNonNegative("rmsStartTime", rmsStartTime);
+    requireAtMost("rmsStartTime", rmsStartTime, 1e9, "s");
 }
 
 }  // namespace vehicle
