@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <functional>
 #include <map>
 #include <string>
@@ -26,6 +27,10 @@ struct CallOrderProfile {
     fmi2ValueReference realOutput = 0, realInput = 0, booleanOutput = 0, stringVariable = 0;
     fmi2ValueReference integerOutput = 0;
     bool hasInteger = false;
+    // false: the FMU has no String variable; fmi2GetString is then called with an empty request
+    // (nvr = 0, as fmi2GetInteger without hasInteger), which still tests the state table: the
+    // call-order check runs before the argument checks
+    bool hasString = true;
     std::function<void(Instance&)> beforeSetup = [](Instance&) {};  // in instantiated
     std::function<void(Instance&)> afterInit = [](Instance&) {};    // in stepComplete
     // false: the inputs that make the step fail also make the model unevaluable there, so
@@ -382,7 +387,7 @@ inline fmi2Status call(const CallOrderProfile& p, const std::string& f, Instance
     if (f == "fmi2GetBoolean")
         return lib.GetBoolean(c, &moving, 1, &b);
     if (f == "fmi2GetString")
-        return lib.GetString(c, &label, 1, &s);
+        return lib.GetString(c, &label, p.hasString ? 1 : 0, &s);
     if (f == "fmi2SetReal")
         return lib.SetReal(c, &force, 1, &value);
     if (f == "fmi2SetInteger")
@@ -495,6 +500,9 @@ inline void checkMatrix(const CallOrderProfile& p) {
     }
     EXPECT_GT(legal, 80);
     EXPECT_GT(illegal, 50);
+    testing::Test::RecordProperty("permittedCalls", legal);
+    testing::Test::RecordProperty("forbiddenCalls", illegal);
+    std::printf("call-order matrix: %d permitted and %d forbidden calls tried\n", legal, illegal);
 }
 
 }  // namespace call_order

@@ -1,6 +1,5 @@
 // The FMI 2.0 call-order matrix of the standard (tests/fmu_common/call_order_matrix.hpp) on
 // hull.fmu: every function in every reachable state.
-#include <dlfcn.h>
 #include <gtest/gtest.h>
 
 #include <cfloat>
@@ -14,29 +13,11 @@ namespace {
 
 const std::string kBinary = hull_test::kFmuDir + "/binaries/linux64/hull.so";
 
-// The hull has no String variable, and the matrix asks fmi2GetString for one variable. Its row
-// is checked with an empty request instead (nvr = 0, the same thing the matrix does for
-// fmi2GetInteger when hasInteger is false): the call-order check of the FMU runs before the
-// argument checks, so the row still tests the state table, not a missing variable.
-fmi2Status getStringOfNoVariable(fmi2Component c, const fmi2ValueReference vr[], size_t,
-                                 fmi2String value[]) {
-    static fmi2GetStringTYPE* const real = [] {
-        void* handle = dlopen(kBinary.c_str(), RTLD_NOW | RTLD_LOCAL | RTLD_NOLOAD);
-        if (!handle)
-            throw std::runtime_error("hull.so is not loaded: " + kBinary);
-        auto* f = reinterpret_cast<fmi2GetStringTYPE*>(dlsym(handle, "fmi2GetString"));
-        dlclose(handle);  // drops the reference taken by RTLD_NOLOAD only
-        return f;
-    }();
-    return real(c, vr, 0, value);
-}
-
 }  // namespace
 
 TEST(FmuHullCallOrder, MatrixOfTheStandard) {
     static harness::LoadedFmu fmu{hull_test::kFmuDir, fmi2test::readGuid(hull_test::kFmuDir),
                                   std::make_unique<fmi2test::Library>(kBinary)};
-    fmu.lib->GetString = &getStringOfNoVariable;
     using hull_test::Hull;
     call_order::CallOrderProfile p;
     p.fmu = &fmu;
@@ -45,6 +26,7 @@ TEST(FmuHullCallOrder, MatrixOfTheStandard) {
     p.booleanOutput = Hull::vr("inPhaseTerrain");  // the only Boolean (a parameter: readable)
     p.integerOutput = Hull::vr("stopContacts");
     p.hasInteger = true;
+    p.hasString = false;  // the hull has no String variable
     // stepFailed: the hull is linear between lift-off events and takes any finite force, so the
     // only honest way to make a step fail is a force whose accelerations overflow a double:
     // wheelForce[1] = DBL_MAX N gives a non-finite right-hand side at the first evaluation, which
