@@ -2,12 +2,17 @@
 // the file and the entry or variable, and nothing is written outside the private temporary folder.
 #include <gtest/gtest.h>
 
+#include <cstdint>
+#include <cstdio>
 #include <string>
+#include <vector>
 
 #include "cosim/archive.hpp"
+#include "cosim/cli.hpp"
 #include "cosim/error.hpp"
 #include "cosim/fmu.hpp"
 #include "cosim/model_description.hpp"
+#include "cosim/ssd.hpp"
 #include "test_support.hpp"
 
 namespace cosim::test {
@@ -111,7 +116,9 @@ TEST(CosimArchive, ZipBombBySizeAndCountIsRefused) {
     {
         std::vector<ZipEntry> many;
         for (int i = 0; i < 6; ++i) {
-            many.push_back({"f" + std::to_string(i), "x", std::nullopt});
+            std::string name = "f";  // (not "f" + to_string: GCC 12 -Wrestrict false positive)
+            name += std::to_string(i);
+            many.push_back({name, "x", std::nullopt});
         }
         writeZip(box.in("many.zip"), many);
         try {
@@ -343,6 +350,280 @@ TEST(CosimFmu, FailedCallsNameInstanceFunctionAndLoggedReason) {
     std::fclose(log);
     EXPECT_THROW(i.setFromText("nonesuch", "1"), Error);
     EXPECT_THROW(i.setFromText("mass", "heavy"), Error);
+}
+
+// ---- hostile inputs beyond the archive checks above ----
+
+// Letters that do not compress much (so that a large entry passes the zip-bomb ratio check and
+// reaches the parser).
+std::string incompressible(std::size_t n) {
+    std::string s(n, 'a');
+    std::uint64_t x = 88172645463325252ull;
+    for (char& c : s) {
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
+        c = static_cast<char>('a' + x % 26);
+    }
+    return s;
+}
+
+FmuOptions vars(const std::string& extraVariablesXml) {
+    FmuOptions o;
+    o.extraVariablesXml = extraVariablesXml;
+    return o;
+}
+
+std::string errorOfText(const std::string& xml, const std::string& source) {
+    try {
+        parseModelDescription(xml, source);
+    } catch (const Error& e) {
+        return e.what();
+    }
+    return "";
+}
+
+TEST(CosimModelDescription, TenMegabyteAttributeIsRefusedByName) {
+    Sandbox box("hugeattr");
+    FmuOptions o;
+    o.extraVariablesXml = "    <ScalarVariable name=\"big\" valueReference=\"50\" description=\"" +
+                          incompressible(10u << 20) +
+                          "\" causality=\"local\"><Real/></ScalarVariable>\n";
+    makeFmu(box.in("huge.fmu"), Kind::mass, o);
+    const std::string e = loadError(box, box.in("huge.fmu"));
+    EXPECT_NE(e.find("huge.fmu"), std::string::npos) << e.substr(0, 300);
+    EXPECT_NE(e.find("modelDescription.xml"), std::string::npos) << e.substr(0, 300);
+    // libxml2's own limit (10^7 bytes of attribute value; XML_PARSE_HUGE is not set)
+    EXPECT_NE(e.find("AttValue length too long"), std::string::npos) << e.substr(0, 300);
+    EXPECT_LT(e.size(), 1000u) << "the message must not quote the attribute";
+}
+
+TEST(CosimModelDescription, LongNamesAndValuesAreCutInMessages) {
+    // a 1 MB name: refused with its length, the message quoting only its start
+    const std::string longName(1u << 20, 'n');
+    std::string e = errorOfText(
+        modelDescriptionXml(Kind::mass, vars("<ScalarVariable name=\"" + longName +
+                                             "\" valueReference=\"50\"><Real/></ScalarVariable>")),
+        "long.xml");
+    EXPECT_NE(e.find("long.xml"), std::string::npos) << e.substr(0, 300);
+    EXPECT_NE(e.find("longer than 4096 bytes"), std::string::npos) << e.substr(0, 300);
+    EXPECT_NE(e.find("(1048576 bytes)"), std::string::npos) << e.substr(0, 300);
+    EXPECT_LT(e.size(), 400u);
+    // a 4096-byte name is fine
+    const auto md = parseModelDescription(
+        modelDescriptionXml(Kind::mass, vars("<ScalarVariable name=\"" + std::string(4096, 'n') +
+                                             "\" valueReference=\"50\"><Real/>"
+                                             "</ScalarVariable>")),
+        "ok.xml");
+    EXPECT_NE(md.find(std::string(4096, 'n')), nullptr);
+    // a 1 MB causality value: named, cut
+    e = errorOfText(
+        modelDescriptionXml(Kind::mass,
+                            vars("<ScalarVariable name=\"c\" valueReference=\"50\" "
+                                 "causality=\"" +
+                                 std::string(1u << 20, 'c') + "\"><Real/></ScalarVariable>")),
+        "causality.xml");
+    EXPECT_NE(e.find("'c': unknown causality"), std::string::npos) << e.substr(0, 300);
+    EXPECT_LT(e.size(), 400u);
+}
+
+TEST(CosimModelDescription, NumbersOutOfRangeAreRefusedByName) {
+    auto withExperiment = [](const std::string& attrs) {
+        std::string md = modelDescriptionXml(Kind::mass);
+        const std::string old =
+            "<DefaultExperiment startTime=\"0\" stopTime=\"1\" stepSize=\"0.001\"/>";
+        return md.replace(md.find(old), old.size(), "<DefaultExperiment " + attrs + "/>");
+    };
+    for (const char* attrs : {"stopTime=\"1e400\"", "startTime=\"-1e400\"", "stepSize=\"1e-400\"",
+                              "stopTime=\"nan\"", "stopTime=\"inf\"", "stepSize=\"0\"",
+                              "stepSize=\"-0.001\"", "tolerance=\"-1\"", "tolerance=\"INF\""}) {
+        SCOPED_TRACE(attrs);
+        const std::string e = errorOfText(withExperiment(attrs), "range.xml");
+        const std::string attr(attrs, std::string(attrs).find('='));
+        EXPECT_NE(e.find("range.xml"), std::string::npos) << e;
+        EXPECT_NE(e.find(attr), std::string::npos) << e;
+    }
+    // value references beyond 32 bits or written as floating point
+    for (const char* vr : {"1e400", "4294967296", "99999999999999999999999", "-1", "1.5", ""}) {
+        SCOPED_TRACE(vr);
+        const std::string e = errorOfText(
+            modelDescriptionXml(Kind::mass, vars(std::string("<ScalarVariable name=\"w\" "
+                                                             "valueReference=\"") +
+                                                 vr + "\"><Real/></ScalarVariable>")),
+            "vr.xml");
+        EXPECT_NE(e.find("vr.xml"), std::string::npos) << e;
+        EXPECT_NE(e.find("'w': missing or bad valueReference"), std::string::npos) << e;
+    }
+    // maxOutputDerivativeOrder far out of range
+    std::string md = modelDescriptionXml(Kind::mass);
+    md.replace(md.find("maxOutputDerivativeOrder=\"1\""), 28, "maxOutputDerivativeOrder=\"1e400\"");
+    const std::string e = errorOfText(md, "order.xml");
+    EXPECT_NE(e.find("maxOutputDerivativeOrder"), std::string::npos) << e;
+}
+
+TEST(CosimModelDescription, DeepNestingIsRefusedWithoutStackOverflow) {
+    // 10^5 nested elements: libxml2 stops at its depth limit (256 without XML_PARSE_HUGE)
+    const std::size_t depth = 100000;
+    std::string nest;
+    nest.reserve(depth * 7);
+    for (std::size_t k = 0; k < depth; ++k) {
+        nest += "<a>";
+    }
+    for (std::size_t k = 0; k < depth; ++k) {
+        nest += "</a>";
+    }
+    std::string md = modelDescriptionXml(Kind::mass);
+    md.insert(md.find("</fmiModelDescription>"), "<Annotations>" + nest + "</Annotations>\n");
+    std::string e = errorOfText(md, "deep.xml");
+    EXPECT_NE(e.find("deep.xml"), std::string::npos) << e;
+    EXPECT_NE(e.find("depth"), std::string::npos) << e;
+
+    // the same through an .ssd and through a whole FMU
+    const std::string ssd =
+        "<ssd:SystemStructureDescription version=\"1.0\" name=\"t\" "
+        "xmlns:ssd=\"http://ssp-standard.org/SSP1/SystemStructureDescription\">"
+        "<ssd:System name=\"s\">" +
+        nest + "</ssd:System></ssd:SystemStructureDescription>";
+    try {
+        parseSsd(ssd, "deep.ssd", fs::path("."), {});
+        ADD_FAILURE() << "a 10^5-deep .ssd was accepted";
+    } catch (const Error& err) {
+        EXPECT_NE(std::string(err.what()).find("deep.ssd"), std::string::npos) << err.what();
+        EXPECT_NE(std::string(err.what()).find("depth"), std::string::npos) << err.what();
+    }
+    Sandbox box("deep");
+    writeZip(box.in("deep.fmu"),
+             {{"modelDescription.xml", md, std::nullopt}, fmuEntries(Kind::mass)[1]});
+    e = loadError(box, box.in("deep.fmu"));
+    EXPECT_NE(e.find("deep.fmu"), std::string::npos) << e;
+    EXPECT_NE(e.find("depth"), std::string::npos) << e;
+}
+
+TEST(CosimModelDescription, TwoSettableVariablesOnOneValueReferenceAreRefused) {
+    // "force" is input vr 4; a parameter on the same Real vr would be written with it
+    std::string e = errorOfText(
+        modelDescriptionXml(Kind::mass, vars("<ScalarVariable name=\"gain\" valueReference=\"4\" "
+                                             "causality=\"parameter\" variability=\"fixed\">"
+                                             "<Real start=\"1\"/></ScalarVariable>")),
+        "dup.xml");
+    EXPECT_NE(e.find("dup.xml"), std::string::npos) << e;
+    EXPECT_NE(e.find("'force' (input) and 'gain' (parameter)"), std::string::npos) << e;
+    EXPECT_NE(e.find("value reference 4"), std::string::npos) << e;
+    // two parameters on vr 0
+    e = errorOfText(
+        modelDescriptionXml(Kind::mass, vars("<ScalarVariable name=\"mass2\" valueReference=\"0\" "
+                                             "causality=\"parameter\" variability=\"fixed\"><Real/>"
+                                             "</ScalarVariable>")),
+        "dup2.xml");
+    EXPECT_NE(e.find("'mass' (parameter) and 'mass2' (parameter)"), std::string::npos) << e;
+    // legal FMI 2.0 aliases: an output and a local on one vr; another type on the same number
+    const auto md = parseModelDescription(
+        modelDescriptionXml(Kind::mass,
+                            vars("<ScalarVariable name=\"position\" valueReference=\"5\" "
+                                 "causality=\"local\"><Real/></ScalarVariable>"
+                                 "<ScalarVariable name=\"flag\" valueReference=\"4\" "
+                                 "causality=\"parameter\" variability=\"fixed\"><Boolean "
+                                 "start=\"false\"/></ScalarVariable>")),
+        "alias.xml");
+    EXPECT_EQ(md.at("position").valueReference, md.at("x").valueReference);
+}
+
+TEST(CosimFmu, BinaryForAnotherPlatformIsNamed) {
+    Sandbox box("platform");
+    auto entries = fmuEntries(Kind::mass);
+    const std::string so = entries[1].data;
+    // only Windows and macOS binaries
+    writeZip(box.in("foreign.fmu"),
+             {entries[0],
+              {"binaries/win64/mass.dll", "MZ not for linux", 0100644u},
+              {"binaries/darwin64/mass.dylib", "\xcf\xfa\xed\xfe", 0100644u}});
+    std::string e = loadError(box, box.in("foreign.fmu"));
+    EXPECT_NE(e.find("foreign.fmu"), std::string::npos) << e;
+    EXPECT_NE(e.find("binaries/linux64/mass.so"), std::string::npos) << e;
+    EXPECT_NE(e.find("no binary for this platform"), std::string::npos) << e;
+    EXPECT_NE(e.find("the archive has binaries/darwin64, win64"), std::string::npos) << e;
+
+    // an ELF for aarch64 where linux64 (x86-64) is expected: e_machine (offset 18) = 183
+    std::string arm = so;
+    ASSERT_GT(arm.size(), 20u);
+    arm[18] = static_cast<char>(183);
+    arm[19] = 0;
+    writeZip(box.in("arm.fmu"), {entries[0], {"binaries/linux64/mass.so", arm, 0100755u}});
+    e = loadError(box, box.in("arm.fmu"));
+    EXPECT_NE(e.find("arm.fmu"), std::string::npos) << e;
+    EXPECT_NE(e.find("binaries/linux64/mass.so"), std::string::npos) << e;
+    EXPECT_NE(e.find("an ELF binary for aarch64, not x86-64"), std::string::npos) << e;
+
+    // not an ELF file at all
+    writeZip(box.in("text.fmu"),
+             {entries[0], {"binaries/linux64/mass.so", "#!/bin/sh\n", 0100755u}});
+    e = loadError(box, box.in("text.fmu"));
+    EXPECT_NE(e.find("text.fmu"), std::string::npos) << e;
+    EXPECT_NE(e.find("not an ELF shared object"), std::string::npos) << e;
+    // a PE file where the .so should be
+    writeZip(box.in("pe.fmu"), {entries[0], {"binaries/linux64/mass.so", "MZ\x90", 0100755u}});
+    e = loadError(box, box.in("pe.fmu"));
+    EXPECT_NE(e.find("a Windows PE file"), std::string::npos) << e;
+}
+
+// An .ssd whose connections break causality: an output driving an output, an output driving a
+// parameter; the master exits non-zero naming the file, the connection and the causality.
+TEST(CosimSsd, ConnectionsAgainstCausalityAreRefused) {
+    Sandbox box("causality");
+    makeFmu(box.in("mass.fmu"), Kind::mass);
+    makeFmu(box.in("coupler.fmu"), Kind::coupler);
+    auto ssdWith = [](const std::string& connection) {
+        return std::string(
+                   "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+                   "<ssd:SystemStructureDescription version=\"1.0\" name=\"bad\" "
+                   "xmlns:ssd=\"http://ssp-standard.org/SSP1/SystemStructureDescription\">"
+                   "<ssd:System name=\"s\"><ssd:Elements>"
+                   "<ssd:Component name=\"body\" source=\"mass.fmu\"/>"
+                   "<ssd:Component name=\"coupler\" source=\"coupler.fmu\"/></ssd:Elements>"
+                   "<ssd:Connections>") +
+               connection + "</ssd:Connections></ssd:System></ssd:SystemStructureDescription>\n";
+    };
+    struct Case {
+        const char* file;
+        const char* connection;
+        const char* expected;
+    };
+    const Case cases[] = {
+        {"out-out.ssd",
+         "<ssd:Connection startElement=\"body\" startConnector=\"x\" endElement=\"coupler\" "
+         "endConnector=\"force1\"/>",
+         "'force1' has causality output, expected input"},
+        {"param-in.ssd",
+         "<ssd:Connection startElement=\"body\" startConnector=\"x\" endElement=\"coupler\" "
+         "endConnector=\"stiffness\"/>",
+         "'stiffness' has causality parameter, expected input"},
+        {"in-in.ssd",
+         "<ssd:Connection startElement=\"coupler\" startConnector=\"x1\" endElement=\"body\" "
+         "endConnector=\"force\"/>",
+         "'x1' has causality input, expected output"},
+    };
+    for (const auto& c : cases) {
+        SCOPED_TRACE(c.file);
+        writeText(box.in(c.file), ssdWith(c.connection));
+        std::FILE* out = std::tmpfile();
+        std::FILE* err = std::tmpfile();
+        const std::string ssd = box.in(c.file).string();
+        const std::string csv = (box.root() / "x.csv").string();
+        std::vector<std::string> args = {"hsu-cosim", "simulate", ssd, "--out", csv};
+        std::vector<char*> argv;
+        for (auto& a : args) {
+            argv.push_back(a.data());
+        }
+        EXPECT_NE(runCli(static_cast<int>(argv.size()), argv.data(), out, err), 0);
+        std::rewind(err);
+        std::string text(4096, '\0');
+        text.resize(std::fread(text.data(), 1, text.size(), err));
+        std::fclose(out);
+        std::fclose(err);
+        EXPECT_NE(text.find(c.file), std::string::npos) << text;
+        EXPECT_NE(text.find(c.expected), std::string::npos) << text;
+        EXPECT_FALSE(fs::exists(csv)) << "a refused system must write no results";
+    }
 }
 
 }  // namespace

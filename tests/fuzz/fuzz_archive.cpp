@@ -1,4 +1,5 @@
-// libFuzzer target: cosim::extractZip (libzip) on arbitrary bytes as a .fmu/.ssp archive.
+// libFuzzer target: cosim::extractZip (libzip) on arbitrary bytes as a .fmu/.ssp archive, then
+// cosim::sharedObjectProblem on every file it unpacked under binaries/.
 // Refusals are cosim::Error; anything else escaping, a crash, a leak or a sanitizer report is a
 // finding. Small limits keep each run fast and bounded in memory.
 #include <unistd.h>
@@ -26,6 +27,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     limits.ratioCheckFromBytes = 64u << 10;
     try {
         cosim::extractZip(archive, destination, limits);
+        // what was unpacked under binaries/: the master's check of a binary's first bytes
+        std::error_code ec;
+        for (const auto& e :
+             std::filesystem::recursive_directory_iterator(destination / "binaries", ec)) {
+            if (e.is_regular_file(ec))
+                (void)cosim::sharedObjectProblem(e.path());
+        }
     } catch (const cosim::Error&) {
         // refused with a reason: the expected outcome for most inputs
     }

@@ -6,7 +6,9 @@
 #include <zip.h>
 
 #include <array>
+#include <bit>
 #include <cerrno>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <memory>
@@ -306,6 +308,77 @@ void extractZip(const fs::path& archive, const fs::path& destination, const Arch
                                     entry.name, entryBytes, entry.size));
         }
     }
+}
+
+namespace {
+std::string machineName(unsigned machine) {
+    switch (machine) {
+        case 3:
+            return "x86 (32-bit)";
+        case 8:
+            return "MIPS";
+        case 20:
+            return "PowerPC";
+        case 21:
+            return "PowerPC64";
+        case 22:
+            return "s390";
+        case 40:
+            return "ARM (32-bit)";
+        case 62:
+            return "x86-64";
+        case 183:
+            return "aarch64";
+        case 243:
+            return "RISC-V";
+        default:
+            return fmt::format("machine {}", machine);
+    }
+}
+}  // namespace
+
+std::string sharedObjectProblem(const fs::path& file) {
+#if defined(__x86_64__)
+    constexpr unsigned kMachine = 62;
+#elif defined(__aarch64__)
+    constexpr unsigned kMachine = 183;
+#else
+    constexpr unsigned kMachine = 0;  // unknown host: the processor is not checked
+#endif
+    std::array<unsigned char, 20> h{};
+    std::FILE* f = std::fopen(file.c_str(), "rb");
+    if (f == nullptr) {
+        return fmt::format("unreadable ({})", std::strerror(errno));
+    }
+    const std::size_t n = std::fread(h.data(), 1, h.size(), f);
+    std::fclose(f);
+    if (n >= 2 && h[0] == 'M' && h[1] == 'Z') {
+        return "a Windows PE file, not a Linux shared object";
+    }
+    if (n >= 4 &&
+        ((h[0] == 0xcf || h[0] == 0xce) && h[1] == 0xfa && h[2] == 0xed && h[3] == 0xfe)) {
+        return "a macOS Mach-O file, not a Linux shared object";
+    }
+    if (n < h.size() || h[0] != 0x7f || h[1] != 'E' || h[2] != 'L' || h[3] != 'F') {
+        return "not an ELF shared object";
+    }
+    if (h[4] != 2) {
+        return "a 32-bit ELF binary, not a 64-bit one";
+    }
+    const bool little = h[5] == 1;
+    if (little != (std::endian::native == std::endian::little)) {
+        return "an ELF binary of the other byte order";
+    }
+    const unsigned type = little ? h[16] | (h[17] << 8) : (h[16] << 8) | h[17];
+    const unsigned machine = little ? h[18] | (h[19] << 8) : (h[18] << 8) | h[19];
+    if (kMachine != 0 && machine != kMachine) {
+        return fmt::format("an ELF binary for {}, not {}", machineName(machine),
+                           machineName(kMachine));
+    }
+    if (type != 3) {  // ET_DYN
+        return fmt::format("an ELF file of type {}, not a shared object", type);
+    }
+    return "";
 }
 
 }  // namespace cosim

@@ -5,10 +5,13 @@
 #include <cstdarg>
 #include <cstdlib>
 #include <cstring>
+#include <set>
 #include <vector>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
+#include "cosim/archive.hpp"
 #include "cosim/error.hpp"
 #include "cosim/xml.hpp"
 
@@ -102,8 +105,21 @@ std::shared_ptr<Fmu> Fmu::load(const fs::path& fmuFile, const ArchiveLimits& lim
     const std::string binaryEntry = "binaries/linux64/" + md.coSimulation.modelIdentifier + ".so";
     const fs::path binary = fmu->dir_.path() / binaryEntry;
     if (!fs::is_regular_file(binary, ec)) {
-        throw Error(fmt::format("{}: entry '{}' is missing (no binary for this platform)", file,
-                                binaryEntry));
+        std::set<std::string> platforms;  // what the archive has instead
+        for (const auto& p : fs::directory_iterator(fmu->dir_.path() / "binaries", ec)) {
+            platforms.insert(p.path().filename().string());
+        }
+        throw Error(fmt::format(
+            "{}: entry '{}' is missing (no binary for this platform{})", file, binaryEntry,
+            platforms.empty()
+                ? std::string()
+                : fmt::format("; the archive has binaries/{}", fmt::join(platforms, ", "))));
+    }
+    if (const std::string problem = sharedObjectProblem(binary); !problem.empty()) {
+        throw Error(
+            fmt::format("{}: entry '{}' is {}: binaries/linux64 must hold a 64-bit Linux "
+                        "shared object for this machine",
+                        file, binaryEntry, problem));
     }
     dlerror();
     fmu->library_ = dlopen(binary.c_str(), RTLD_NOW | RTLD_LOCAL);

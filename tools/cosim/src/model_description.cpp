@@ -1,5 +1,7 @@
 #include "cosim/model_description.hpp"
 
+#include <cmath>
+#include <map>
 #include <set>
 #include <utility>
 
@@ -103,6 +105,19 @@ const ScalarVariable& ModelDescription::require(std::string_view name, VarType t
 
 namespace {
 
+// A value quoted in a message: long ones (a 10 MB attribute) are cut, with their size given.
+std::string shown(std::string_view text) {
+    constexpr std::size_t kShown = 64;
+    if (text.size() <= kShown) {
+        return fmt::format("\"{}\"", text);
+    }
+    return fmt::format("\"{}...\" ({} bytes)", text.substr(0, kShown), text.size());
+}
+
+// Longer variable names are refused (FMI sets no limit; a name of megabytes is an attack or a
+// broken generator, and would flood every message naming the variable).
+constexpr std::size_t kMaxNameBytes = 4096;
+
 bool boolAttr(const xmlNode* n, const char* attr, const std::string& source) {
     const auto text = xml::attribute(n, attr);
     if (!text) {
@@ -110,7 +125,8 @@ bool boolAttr(const xmlNode* n, const char* attr, const std::string& source) {
     }
     const auto b = xml::toBool(*text);
     if (!b) {
-        throw Error(fmt::format("{}: attribute {}=\"{}\" is not a boolean", source, attr, *text));
+        throw Error(
+            fmt::format("{}: attribute {}={} is not a boolean", source, attr, shown(*text)));
     }
     return *b;
 }
@@ -122,7 +138,21 @@ std::optional<double> realAttr(const xmlNode* n, const char* attr, const std::st
     }
     const auto d = xml::toDouble(*text);
     if (!d) {
-        throw Error(fmt::format("{}: attribute {}=\"{}\" is not a number", source, attr, *text));
+        throw Error(
+            fmt::format("{}: attribute {}={} is not a number (or out of the range of a "
+                        "double)",
+                        source, attr, shown(*text)));
+    }
+    return d;
+}
+
+// A <DefaultExperiment> value: finite, and (stepSize, tolerance) > 0.
+std::optional<double> experimentAttr(const xmlNode* n, const char* attr, const std::string& source,
+                                     bool positive) {
+    const auto d = realAttr(n, attr, source);
+    if (d && (!std::isfinite(*d) || (positive && !(*d > 0.0)))) {
+        throw Error(fmt::format("{}: DefaultExperiment {}=\"{}\" must be a finite number{}", source,
+                                attr, *d, positive ? " > 0" : ""));
     }
     return d;
 }
@@ -140,7 +170,7 @@ Causality parseCausality(const std::string& s, const std::string& source, const 
             return c;
         }
     }
-    throw Error(fmt::format("{}: variable '{}': unknown causality '{}'", source, var, s));
+    throw Error(fmt::format("{}: variable '{}': unknown causality {}", source, var, shown(s)));
 }
 
 Variability parseVariability(const std::string& s, const std::string& source,
@@ -156,7 +186,7 @@ Variability parseVariability(const std::string& s, const std::string& source,
             return v;
         }
     }
-    throw Error(fmt::format("{}: variable '{}': unknown variability '{}'", source, var, s));
+    throw Error(fmt::format("{}: variable '{}': unknown variability {}", source, var, shown(s)));
 }
 
 }  // namespace
@@ -220,10 +250,10 @@ ModelDescription parseModelDescription(std::string_view text, std::string_view s
     caps.providesDirectionalDerivative = boolAttr(cs, "providesDirectionalDerivative", source);
 
     if (const xmlNode* de = xml::child(root, "DefaultExperiment")) {
-        md.defaultExperiment.startTime = realAttr(de, "startTime", source);
-        md.defaultExperiment.stopTime = realAttr(de, "stopTime", source);
-        md.defaultExperiment.tolerance = realAttr(de, "tolerance", source);
-        md.defaultExperiment.stepSize = realAttr(de, "stepSize", source);
+        md.defaultExperiment.startTime = experimentAttr(de, "startTime", source, false);
+        md.defaultExperiment.stopTime = experimentAttr(de, "stopTime", source, false);
+        md.defaultExperiment.tolerance = experimentAttr(de, "tolerance", source, true);
+        md.defaultExperiment.stepSize = experimentAttr(de, "stepSize", source, true);
     }
 
     const xmlNode* mv = xml::child(root, "ModelVariables");
@@ -231,6 +261,10 @@ ModelDescription parseModelDescription(std::string_view text, std::string_view s
         throw Error(fmt::format("{}: no <ModelVariables> element", source));
     }
     std::set<std::string> names;
+    // (type, value reference) -> the input or parameter of that alias set, if any: FMI 2.0 lets
+    // variables share a value reference (aliases), but at most one of a set may be set from
+    // outside; two would silently write each other
+    std::map<std::pair<VarType, fmi2ValueReference>, std::size_t> settable;
     for (const xmlNode* n = mv->children; n != nullptr; n = n->next) {
         if (xml::name(n) != "ScalarVariable") {
             continue;
@@ -239,6 +273,10 @@ ModelDescription parseModelDescription(std::string_view text, std::string_view s
         v.name = xml::attribute(n, "name").value_or("");
         if (v.name.empty()) {
             throw Error(fmt::format("{}: line {}: ScalarVariable without a name", source, n->line));
+        }
+        if (v.name.size() > kMaxNameBytes) {
+            throw Error(fmt::format("{}: line {}: ScalarVariable name {} is longer than {} bytes",
+                                    source, n->line, shown(v.name), kMaxNameBytes));
         }
         if (!names.insert(v.name).second) {
             throw Error(fmt::format("{}: variable '{}' is declared twice", source, v.name));
@@ -283,6 +321,21 @@ ModelDescription parseModelDescription(std::string_view text, std::string_view s
                             source, v.name));
         }
         v.start = xml::attribute(typeNode, "start");
+        const auto key = std::make_pair(v.type, v.valueReference);
+        const bool isSettable =
+            v.causality == Causality::input || v.causality == Causality::parameter;
+        if (isSettable) {
+            const auto other = settable.find(key);
+            if (other != settable.end()) {
+                const auto& o = md.variables[other->second];
+                throw Error(fmt::format(
+                    "{}: variables '{}' ({}) and '{}' ({}) share the {} value reference {}: an "
+                    "alias set may hold at most one input or parameter",
+                    source, o.name, toString(o.causality), v.name, toString(v.causality),
+                    toString(v.type), v.valueReference));
+            }
+            settable.emplace(key, md.variables.size());
+        }
         md.variables.push_back(std::move(v));
     }
     return md;

@@ -19,6 +19,41 @@ namespace {
 struct CtxtFree {
     void operator()(xmlParserCtxt* c) const { xmlFreeParserCtxt(c); }
 };
+
+// The parser's errors, collected instead of printed (some of libxml2's errors reach stderr
+// despite XML_PARSE_NOERROR); the first fatal one says what was wrong, later ones are
+// consequences.
+struct Errors {
+    std::string first;
+    int line = 0;
+    int count = 0;
+};
+
+void collect(void* data, xmlErrorPtr e) {
+    auto* errors = static_cast<Errors*>(data);
+    if (e == nullptr || e->level != XML_ERR_FATAL || errors->count++ > 0) {
+        return;  // warnings and recoverable errors (e.g. "Invalid URI") say less
+    }
+    errors->first = e->message != nullptr ? e->message : "unknown error";
+    errors->line = e->line;
+}
+
+// Installs `collect` for the current thread (libxml2's error handler is thread-local) while it
+// lives, and restores the previous handler.
+class ErrorScope {
+  public:
+    explicit ErrorScope(Errors& errors)
+        : oldHandler_(xmlStructuredError), oldData_(xmlStructuredErrorContext) {
+        xmlSetStructuredErrorFunc(&errors, collect);
+    }
+    ~ErrorScope() { xmlSetStructuredErrorFunc(oldData_, oldHandler_); }
+    ErrorScope(const ErrorScope&) = delete;
+    ErrorScope& operator=(const ErrorScope&) = delete;
+
+  private:
+    xmlStructuredErrorFunc oldHandler_;
+    void* oldData_;
+};
 }  // namespace
 
 Document parse(std::string_view text, std::string_view source) {
@@ -33,15 +68,19 @@ Document parse(std::string_view text, std::string_view source) {
     // DTDVALID, XINCLUDE and HUGE (so libxml2's own size limits stay in force).
     const int options = XML_PARSE_NONET | XML_PARSE_NOERROR | XML_PARSE_NOWARNING;
     const std::string url(source);
-    Document doc(xmlCtxtReadMemory(ctxt.get(), text.data(), static_cast<int>(text.size()),
-                                   url.c_str(), nullptr, options));
+    Errors errors;
+    Document doc;
+    {
+        const ErrorScope scope(errors);
+        doc.reset(xmlCtxtReadMemory(ctxt.get(), text.data(), static_cast<int>(text.size()),
+                                    url.c_str(), nullptr, options));
+    }
     if (!doc) {
-        const xmlError* e = xmlCtxtGetLastError(ctxt.get());
-        std::string why = (e != nullptr && e->message != nullptr) ? e->message : "unknown error";
+        std::string why = errors.count > 0 ? errors.first : "unknown error";
         while (!why.empty() && (why.back() == '\n' || why.back() == ' ')) {
             why.pop_back();
         }
-        throw Error(fmt::format("{}: line {}: malformed XML: {}", source, e ? e->line : 0, why));
+        throw Error(fmt::format("{}: line {}: malformed XML: {}", source, errors.line, why));
     }
     if (doc->intSubset != nullptr || doc->extSubset != nullptr) {
         throw Error(fmt::format(

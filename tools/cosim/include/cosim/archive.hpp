@@ -50,4 +50,10 @@ std::string entryNameProblem(std::string_view name);
 void extractZip(const std::filesystem::path& archive, const std::filesystem::path& destination,
                 const ArchiveLimits& limits = {});
 
+/// Checks the first bytes of an FMU binary: "" when it is an ELF shared object for this machine
+/// (64-bit, this byte order and processor), else what it is instead, e.g. "an ELF binary for
+/// aarch64, not x86-64" or "a Windows PE file" (dlopen's own message for a foreign ELF is "No
+/// such file or directory").
+std::string sharedObjectProblem(const std::filesystem::path& file);
+
 }  // namespace cosim
