@@ -240,7 +240,7 @@ class HsuFmuModel final : public fmu::Model {
         auto read = [&](std::string_view file) {
             const auto path = env_.resourceDir / std::string(file);
             try {
-                return hsu::readCsvFile(path.string());
+                return hsu::readTableFile(path.string());  // through its .bin when current
             } catch (const std::exception& e) {
                 throw fmu::Error("cannot load the table '" + path.string() + "': " + e.what());
             }

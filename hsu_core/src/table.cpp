@@ -2,12 +2,16 @@
 #include "format_number.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
+#include <memory>
 #include <ostream>
-#include <sstream>
 
 namespace hsu {
 namespace {
@@ -135,8 +139,8 @@ std::string_view trim(std::string_view s) {
     const auto e = s.find_last_not_of(" \t\r");
     return s.substr(b, e - b + 1);
 }
-std::vector<std::string_view> split(std::string_view line) {
-    std::vector<std::string_view> out;
+void split(std::string_view line, std::vector<std::string_view>& out) {
+    out.clear();
     std::size_t start = 0;
     while (true) {
         const auto pos = line.find(',', start);
@@ -145,7 +149,6 @@ std::vector<std::string_view> split(std::string_view line) {
             break;
         start = pos + 1;
     }
-    return out;
 }
 }  // namespace
 
@@ -154,6 +157,7 @@ CsvTable parseCsv(std::string_view text, std::string_view source, std::size_t mi
     const std::string src(source);
     std::size_t lineNo = 0, pos = 0;
     bool haveHeader = false;
+    std::vector<std::string_view> fields;
     while (pos <= text.size()) {
         const auto end = text.find('\n', pos);
         const std::string_view raw =
@@ -163,17 +167,17 @@ CsvTable parseCsv(std::string_view text, std::string_view source, std::size_t mi
         const std::string_view line = trim(raw);
         if (line.empty() || line.front() == '#')
             continue;
-        const auto fields = split(line);
-        const std::string where = src + ":" + std::to_string(lineNo) + ": ";
+        split(line, fields);
+        const auto where = [&] { return src + ":" + std::to_string(lineNo) + ": "; };
         if (!haveHeader) {
             for (const auto f : fields) {
                 if (f.empty())
-                    throw TableFormatError(where + "empty column name in the header");
+                    throw TableFormatError(where() + "empty column name in the header");
                 const auto open = f.find('[');
                 if (open != std::string_view::npos) {
                     const auto close = f.find(']', open);
                     if (close == std::string_view::npos)
-                        throw TableFormatError(where + "unit of column '" + std::string(f) +
+                        throw TableFormatError(where() + "unit of column '" + std::string(f) +
                                                "' lacks ']'");
                     t.names.emplace_back(trim(f.substr(0, open)));
                     t.units.emplace_back(trim(f.substr(open + 1, close - open - 1)));
@@ -183,11 +187,17 @@ CsvTable parseCsv(std::string_view text, std::string_view source, std::size_t mi
                 }
             }
             t.columns.resize(t.names.size());
+            // a size hint: one row per remaining line at most
+            const auto rest = static_cast<std::size_t>(
+                std::count(text.begin() + static_cast<std::ptrdiff_t>(std::min(pos, text.size())),
+                           text.end(), '\n'));
+            for (auto& c : t.columns)
+                c.reserve(rest + 1);
             haveHeader = true;
             continue;
         }
         if (fields.size() != t.names.size())
-            throw TableFormatError(where + "expected " + std::to_string(t.names.size()) +
+            throw TableFormatError(where() + "expected " + std::to_string(t.names.size()) +
                                    " values, found " + std::to_string(fields.size()));
         for (std::size_t k = 0; k < fields.size(); ++k) {
             double v = 0.0;
@@ -198,10 +208,10 @@ CsvTable parseCsv(std::string_view text, std::string_view source, std::size_t mi
                 ++first;
             const auto [ptr, ec] = std::from_chars(first, last, v);
             if (f.empty() || ec != std::errc() || ptr != last || !std::isfinite(v))
-                throw TableFormatError(where + "column '" + t.names[k] + "': '" + std::string(f) +
+                throw TableFormatError(where() + "column '" + t.names[k] + "': '" + std::string(f) +
                                        "' is not a finite number");
             if (k == 0 && !t.columns[0].empty() && !(v > t.columns[0].back()))
-                throw TableFormatError(where + "column '" + t.names[0] +
+                throw TableFormatError(where() + "column '" + t.names[0] +
                                        "' is not strictly increasing (" + num(t.columns[0].back()) +
                                        " then " + num(v) + ")");
             t.columns[k].push_back(v);
@@ -216,13 +226,202 @@ CsvTable parseCsv(std::string_view text, std::string_view source, std::size_t mi
     return t;
 }
 
-CsvTable readCsvFile(const std::string& path, std::size_t minRows) {
-    std::ifstream in(path, std::ios::binary);
+namespace {
+// A file's bytes in one read, into a buffer that is not zero-filled first (the tables are read
+// at every instantiation; valgrind runs hundreds of them).
+struct FileBytes {
+    std::unique_ptr<char[]> data;
+    std::size_t size = 0;
+    std::string_view view() const { return {data.get(), size}; }
+};
+
+FileBytes readFileBytes(const std::string& path) {
+    std::ifstream in(path, std::ios::binary | std::ios::ate);
     if (!in)
         throw TableFormatError(path + ": cannot open");
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    return parseCsv(ss.str(), path, minRows);
+    const std::streamoff size = in.tellg();
+    if (size < 0)
+        throw TableFormatError(path + ": cannot read");
+    FileBytes b{std::unique_ptr<char[]>(new char[static_cast<std::size_t>(size) + 1]),
+                static_cast<std::size_t>(size)};
+    in.seekg(0);
+    if (!in.read(b.data.get(), size))
+        throw TableFormatError(path + ": cannot read");
+    return b;
+}
+}  // namespace
+
+std::string readFileText(const std::string& path) {
+    return std::string(readFileBytes(path).view());
+}
+
+CsvTable readCsvFile(const std::string& path, std::size_t minRows) {
+    return parseCsv(readFileBytes(path).view(), path, minRows);
+}
+
+// ---- binary form ----------------------------------------------------------------------------
+
+static_assert(std::endian::native == std::endian::little,
+              "the binary table format is little-endian");
+
+namespace {
+constexpr char kMagic[8] = {'H', 'S', 'U', 'T', 'A', 'B', 'L', 'E'};
+constexpr std::uint32_t kVersion = 1;
+constexpr std::size_t kHeaderSize = 8 + 4 + 4 + 8 + 8 + 8 + 8;
+
+// FNV-1a 64 over 8-byte words (the tail zero-padded), mixed with the length.
+std::uint64_t hashBytes(std::string_view b) {
+    std::uint64_t h = 0xcbf29ce484222325ULL ^ b.size();
+    const std::size_t whole = b.size() / 8;
+    for (std::size_t k = 0; k < whole; ++k) {
+        std::uint64_t w;
+        std::memcpy(&w, b.data() + 8 * k, 8);
+        h = (h ^ w) * 0x100000001b3ULL;
+    }
+    if (b.size() % 8) {
+        std::uint64_t w = 0;
+        std::memcpy(&w, b.data() + 8 * whole, b.size() % 8);
+        h = (h ^ w) * 0x100000001b3ULL;
+    }
+    return h;
+}
+
+template <class T>
+void put(std::string& out, T v) {
+    char buf[sizeof(T)];
+    std::memcpy(buf, &v, sizeof(T));
+    out.append(buf, sizeof(T));
+}
+
+// Bounds-checked reader of the payload; every failure names the file.
+class Reader {
+  public:
+    Reader(std::string_view bytes, std::string_view source) : b_(bytes), src_(source) {}
+    template <class T>
+    T get(const char* what) {
+        need(sizeof(T), what);
+        T v;
+        std::memcpy(&v, b_.data() + pos_, sizeof(T));
+        pos_ += sizeof(T);
+        return v;
+    }
+    std::string_view bytes(std::size_t n, const char* what) {
+        need(n, what);
+        const auto v = b_.substr(pos_, n);
+        pos_ += n;
+        return v;
+    }
+    std::size_t left() const { return b_.size() - pos_; }
+    [[noreturn]] void fail(const std::string& why) const {
+        throw TableFormatError(std::string(src_) + ": corrupt binary table: " + why);
+    }
+
+  private:
+    void need(std::size_t n, const char* what) const {
+        if (n > left())
+            fail(std::string("truncated (") + what + ": " + std::to_string(n) +
+                 " bytes needed at offset " + std::to_string(pos_) + ", file has " +
+                 std::to_string(b_.size()) + ")");
+    }
+    std::string_view b_, src_;
+    std::size_t pos_ = 0;
+};
+}  // namespace
+
+std::string packTable(const CsvTable& t, std::string_view csvText) {
+    std::string payload;
+    for (std::size_t k = 0; k < t.names.size(); ++k) {
+        put(payload, static_cast<std::uint32_t>(t.names[k].size()));
+        payload += t.names[k];
+        put(payload, static_cast<std::uint32_t>(t.units[k].size()));
+        payload += t.units[k];
+    }
+    for (const auto& c : t.columns) {
+        if (c.size() != t.rows())
+            throw TableFormatError("packTable: columns of different lengths");
+        payload.append(reinterpret_cast<const char*>(c.data()), c.size() * sizeof(double));
+    }
+    std::string out(kMagic, sizeof kMagic);
+    put(out, kVersion);
+    put(out, static_cast<std::uint32_t>(t.names.size()));
+    put(out, static_cast<std::uint64_t>(t.rows()));
+    put(out, static_cast<std::uint64_t>(csvText.size()));
+    put(out, hashBytes(csvText));
+    put(out, hashBytes(payload));
+    return out + payload;
+}
+
+std::optional<CsvTable> unpackTable(std::string_view bytes, std::string_view source,
+                                    std::string_view csvText, std::size_t minRows) {
+    Reader r(bytes, source);
+    if (r.bytes(sizeof kMagic, "magic") != std::string_view(kMagic, sizeof kMagic))
+        r.fail("no HSUTABLE magic at the start");
+    const auto version = r.get<std::uint32_t>("version");
+    if (version != kVersion)
+        r.fail("version " + std::to_string(version) + ", this reader knows " +
+               std::to_string(kVersion));
+    const auto ncols = r.get<std::uint32_t>("column count");
+    const auto nrows = r.get<std::uint64_t>("row count");
+    const auto csvSize = r.get<std::uint64_t>("CSV size");
+    const auto csvHash = r.get<std::uint64_t>("CSV hash");
+    const auto payloadHash = r.get<std::uint64_t>("payload hash");
+    if (hashBytes(bytes.substr(kHeaderSize)) != payloadHash)
+        r.fail("payload hash mismatch (damaged file)");
+    if (csvSize != csvText.size() || csvHash != hashBytes(csvText))
+        return std::nullopt;  // made from another CSV text: stale, the CSV is used
+    if (ncols == 0 || ncols > r.left() / 8)
+        r.fail("impossible column count " + std::to_string(ncols));
+    CsvTable t;
+    for (std::uint32_t k = 0; k < ncols; ++k) {
+        t.names.emplace_back(r.bytes(r.get<std::uint32_t>("name length"), "column name"));
+        t.units.emplace_back(r.bytes(r.get<std::uint32_t>("unit length"), "column unit"));
+    }
+    if (nrows > r.left() / 8 / ncols || nrows * ncols * 8 != r.left())
+        r.fail(std::to_string(ncols) + " columns of " + std::to_string(nrows) + " rows need " +
+               std::to_string(nrows * ncols * 8) + " bytes of data, the file has " +
+               std::to_string(r.left()));
+    t.columns.resize(ncols);
+    for (auto& c : t.columns) {
+        const char* data = r.bytes(nrows * sizeof(double), "column data").data();
+        c.reserve(nrows);
+        for (std::size_t i = 0; i < nrows; ++i) {  // (no zero-fill before the copy)
+            double v;
+            std::memcpy(&v, data + i * sizeof(double), sizeof(double));
+            c.push_back(v);
+        }
+    }
+    const std::string src(source);
+    for (std::size_t k = 0; k < ncols; ++k) {
+        for (std::size_t i = 0; i < nrows; ++i) {
+            const double v = t.columns[k][i];
+            if (!std::isfinite(v))
+                throw TableFormatError(src + ": column '" + t.names[k] + "', row " +
+                                       std::to_string(i + 1) + ": not a finite number");
+            if (k == 0 && i > 0 && !(v > t.columns[0][i - 1]))
+                throw TableFormatError(src + ": column '" + t.names[0] +
+                                       "' is not strictly increasing at row " +
+                                       std::to_string(i + 1));
+        }
+    }
+    if (t.rows() < minRows)
+        throw TableFormatError(src + ": too short, " + std::to_string(t.rows()) +
+                               " data rows, needs at least " + std::to_string(minRows));
+    return t;
+}
+
+std::string binaryTablePath(const std::string& csvPath) {
+    return std::filesystem::path(csvPath).replace_extension(".bin").string();
+}
+
+CsvTable readTableFile(const std::string& csvPath, std::size_t minRows) {
+    const FileBytes text = readFileBytes(csvPath);
+    const std::string bin = binaryTablePath(csvPath);
+    std::error_code ec;
+    if (bin != csvPath && std::filesystem::is_regular_file(bin, ec)) {
+        if (auto t = unpackTable(readFileBytes(bin).view(), bin, text.view(), minRows))
+            return std::move(*t);
+    }
+    return parseCsv(text.view(), csvPath, minRows);
 }
 
 void writeCsv(std::ostream& out, const CsvTable& t, std::string_view comment) {

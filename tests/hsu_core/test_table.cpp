@@ -1,7 +1,11 @@
 // LookupTable (PCHIP) and the CSV reader/writer.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -114,6 +118,127 @@ TEST(HsuCoreCsv, ErrorsNameTheLine) {
     EXPECT_NE(errorOf([] { hsu::parseCsv("# only comments\n", "e.csv"); }).find("no header"),
               std::string::npos);
     EXPECT_NO_THROW(hsu::parseCsv(header + "0,1\r\n 1 , +2 \n", "t.csv"));
+}
+
+// ---- the binary form (packTable / unpackTable / readTableFile) ----
+
+hsu::CsvTable sampleTable() {
+    hsu::CsvTable t;
+    t.names = {"deltaP", "Rv"};
+    t.units = {"Pa", "Pa*s^2/kg^2"};
+    t.columns = {{0.0, 0.1, 1.0 / 3.0, 1e5}, {3.1271383921532262e7, M_PI, -1e-300, 2.5}};
+    return t;
+}
+
+std::string csvText(const hsu::CsvTable& t) {
+    std::ostringstream out;
+    hsu::writeCsv(out, t, "sample");
+    return out.str();
+}
+
+TEST(HsuCoreTableBinary, RoundTripIsBitExactAndMatchesTheCsv) {
+    const auto t = sampleTable();
+    const std::string text = csvText(t);
+    const std::string bytes = hsu::packTable(hsu::parseCsv(text, "t.csv"), text);
+    EXPECT_EQ(bytes.substr(0, 8), "HSUTABLE");
+    const auto back = hsu::unpackTable(bytes, "t.bin", text);
+    ASSERT_TRUE(back);
+    EXPECT_EQ(back->names, t.names);
+    EXPECT_EQ(back->units, t.units);
+    EXPECT_EQ(back->columns, t.columns);
+}
+
+TEST(HsuCoreTableBinary, ABinaryOfAnotherCsvTextIsStale) {
+    const auto t = sampleTable();
+    const std::string text = csvText(t);
+    const std::string bytes = hsu::packTable(t, text);
+    EXPECT_FALSE(hsu::unpackTable(bytes, "t.bin", text + "# edited\n"));
+    std::string sameSize = text;
+    sameSize[sameSize.size() - 2] = '6';  // 2.5 -> 2.6: same length, other text
+    EXPECT_FALSE(hsu::unpackTable(bytes, "t.bin", sameSize));
+}
+
+TEST(HsuCoreTableBinary, CorruptBinaryIsRefusedNamingTheFile) {
+    const auto t = sampleTable();
+    const std::string text = csvText(t);
+    const std::string good = hsu::packTable(t, text);
+    auto err = [&](const std::string& bytes) {
+        return errorOf([&] { hsu::unpackTable(bytes, "dir/t.bin", text); });
+    };
+    std::string flipped = good;
+    flipped[flipped.size() - 3] ^= 0x10;  // a bit of the last value
+    EXPECT_NE(err(flipped).find("dir/t.bin: corrupt binary table: payload hash"), std::string::npos)
+        << err(flipped);
+    EXPECT_NE(err(good.substr(0, good.size() - 1)).find("dir/t.bin"), std::string::npos);
+    EXPECT_NE(err(good.substr(0, 20)).find("truncated"), std::string::npos)
+        << err(good.substr(0, 20));
+    EXPECT_NE(err("").find("truncated"), std::string::npos);
+    std::string magic = good;
+    magic[0] = 'X';
+    EXPECT_NE(err(magic).find("magic"), std::string::npos);
+    std::string version = good;
+    version[8] = 9;
+    EXPECT_NE(err(version).find("version 9"), std::string::npos) << err(version);
+    std::string rows = good;
+    rows[16] = 100;  // 100 rows claimed, 4 stored
+    EXPECT_NE(err(rows).find("100 rows"), std::string::npos) << err(rows);
+    std::string huge = good;
+    for (int k = 16; k < 24; ++k)
+        huge[k] = static_cast<char>(0xff);  // 2^64 - 1 rows: no overflow, no allocation
+    EXPECT_NE(err(huge).find("dir/t.bin"), std::string::npos) << err(huge);
+}
+
+TEST(HsuCoreTableBinary, DataBreakingTheCsvRulesAreRefused) {
+    auto t = sampleTable();
+    const std::string text = csvText(t);
+    t.columns[1][2] = std::nan("");
+    EXPECT_NE(errorOf([&] {
+                  hsu::unpackTable(hsu::packTable(t, text), "t.bin", text);
+              }).find("not a finite number"),
+              std::string::npos);
+    t = sampleTable();
+    std::swap(t.columns[0][1], t.columns[0][2]);
+    EXPECT_NE(errorOf([&] {
+                  hsu::unpackTable(hsu::packTable(t, text), "t.bin", text);
+              }).find("strictly increasing at row 3"),
+              std::string::npos);
+    t = sampleTable();
+    EXPECT_NE(errorOf([&] {
+                  hsu::unpackTable(hsu::packTable(t, text), "t.bin", text, 5);
+              }).find("too short"),
+              std::string::npos);
+}
+
+TEST(HsuCoreTableBinary, ReadTableFileUsesACurrentBinaryAndOtherwiseTheCsv) {
+    const auto dir =
+        std::filesystem::temp_directory_path() / ("hsu-table-binary-" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir);
+    const std::string csv = (dir / "t.csv").string();
+    const auto t = sampleTable();
+    const std::string text = csvText(t);
+    { std::ofstream(csv, std::ios::binary) << text; }
+    EXPECT_EQ(hsu::binaryTablePath(csv), (dir / "t.bin").string());
+    // no binary: the CSV
+    EXPECT_EQ(hsu::readTableFile(csv).columns, t.columns);
+    // a binary recording this CSV text but holding other numbers: it is what is read (so the
+    // fast path is really taken)
+    auto other = t;
+    other.columns[1][0] = 42.0;
+    auto writeBin = [&](const std::string& bytes) {
+        std::ofstream(hsu::binaryTablePath(csv), std::ios::binary | std::ios::trunc) << bytes;
+    };
+    writeBin(hsu::packTable(other, text));
+    EXPECT_EQ(hsu::readTableFile(csv).columns[1][0], 42.0);
+    // the CSV edited: the binary is stale and the CSV is read
+    { std::ofstream(csv, std::ios::binary | std::ios::app) << "# edited\n"; }
+    EXPECT_EQ(hsu::readTableFile(csv).columns, t.columns);
+    // a damaged binary is refused by name, even if it would be stale
+    std::string bad = hsu::packTable(other, text);
+    bad.back() ^= 1;
+    writeBin(bad);
+    EXPECT_NE(errorOf([&] { hsu::readTableFile(csv); }).find("t.bin: corrupt binary table"),
+              std::string::npos);
+    std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -13,8 +13,8 @@ gtest_discover_tests(reliability_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1
 
 # valgrind memcheck: many instantiate / initialise / step / terminate / free cycles of each FMU;
 # any definite or possible leak, invalid read/write or uninitialised use fails (exit code 1).
-# The HSU parses its three look-up tables (20,000 CSV lines, ~100,000 allocations) at every
-# fmi2Instantiate, about 1.3 s per cycle under valgrind: it runs 30 cycles, the hull 1000.
+# The HSU loads its three look-up tables (20,000 rows) at every fmi2Instantiate, from their binary
+# form beside the CSV files (about 0.1-0.2 s per cycle under valgrind): 1000 cycles each.
 add_executable(reliability_memcheck memcheck_driver.cpp)
 target_include_directories(reliability_memcheck PRIVATE ${PROJECT_SOURCE_DIR}/tests/fmu_common)
 target_link_libraries(reliability_memcheck PRIVATE fmi2_api ${CMAKE_DL_LIBS})
@@ -27,11 +27,11 @@ if(HSU_VALGRIND AND NOT HSU_SANITIZE)
     add_test(NAME Reliability.MemcheckHull1000Cycles
         COMMAND ${memcheck} $<TARGET_FILE:reliability_memcheck>
             $<TARGET_PROPERTY:hull_fmu,FMU_DIR> hull 1000 3)
-    add_test(NAME Reliability.MemcheckHsu30Cycles
+    add_test(NAME Reliability.MemcheckHsu1000Cycles
         COMMAND ${memcheck} $<TARGET_FILE:reliability_memcheck>
-            $<TARGET_PROPERTY:hsu_fmu,FMU_DIR> hsu 30 3)
-    set_tests_properties(Reliability.MemcheckHull1000Cycles Reliability.MemcheckHsu30Cycles
-        PROPERTIES TIMEOUT 300)
+            $<TARGET_PROPERTY:hsu_fmu,FMU_DIR> hsu 1000 3)
+    set_tests_properties(Reliability.MemcheckHull1000Cycles Reliability.MemcheckHsu1000Cycles
+        PROPERTIES TIMEOUT 600)
 elseif(NOT HSU_VALGRIND)
     message(STATUS "valgrind not found: the Reliability.Memcheck tests are not added")
 endif()

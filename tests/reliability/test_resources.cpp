@@ -187,5 +187,67 @@ TEST(ReliabilityResources, BinaryGarbageIsRefused) {
     }
 }
 
+// The binary form of each table beside it (<name>.bin, written at build time): loaded while it
+// matches the CSV text, refused by name when damaged, ignored when absent or stale (the CSV
+// corruptions above are all refused although their .bin files are intact: the CSV is the truth).
+std::string binaryOf(const char* table) {
+    return fs::path(table).replace_extension(".bin").string();
+}
+
+TEST(ReliabilityResources, ShippedTablesHaveTheirBinaryForm) {
+    for (const char* table : kTables) {
+        const fs::path bin = fs::path(HSU_FMU_DIR) / "resources" / binaryOf(table);
+        EXPECT_TRUE(fs::is_regular_file(bin)) << bin;
+        EXPECT_GT(fs::file_size(bin),
+                  fs::file_size(fs::path(HSU_FMU_DIR) / "resources" / table) / 4);
+    }
+}
+
+TEST(ReliabilityResources, DamagedBinaryTableIsRefusedByName) {
+    for (const char* table : kTables) {
+        for (const char* damage : {"flipped byte", "truncated", "bad magic", "empty"}) {
+            SCOPED_TRACE(std::string(table) + ": " + damage);
+            ResourceCopy copy("bin");
+            const fs::path bin = copy.dir() / binaryOf(table);
+            std::string bytes;
+            {
+                std::ifstream in(bin, std::ios::binary);
+                std::ostringstream ss;
+                ss << in.rdbuf();
+                bytes = ss.str();
+            }
+            ASSERT_GT(bytes.size(), 1000u);
+            const std::string d = damage;
+            if (d == "flipped byte")
+                bytes[bytes.size() / 2] ^= 0x01;
+            if (d == "truncated")
+                bytes.resize(bytes.size() - 8);
+            if (d == "bad magic")
+                bytes[0] = 'X';
+            if (d == "empty")
+                bytes.clear();
+            std::ofstream(bin, std::ios::binary | std::ios::trunc) << bytes;
+            const Attempt a = instantiateWith(copy.dir());
+            EXPECT_FALSE(a.instantiated);
+            EXPECT_NE(a.log.find(binaryOf(table) + ": corrupt binary table"), std::string::npos)
+                << a.log;
+        }
+    }
+}
+
+TEST(ReliabilityResources, MissingOrStaleBinaryFallsBackToTheCsv) {
+    ResourceCopy missing("nobin");
+    for (const char* table : kTables)
+        fs::remove(missing.dir() / binaryOf(table));
+    Attempt a = instantiateWith(missing.dir());
+    EXPECT_TRUE(a.instantiated) << a.log;
+
+    ResourceCopy stale("stale");
+    for (const char* table : kTables)
+        std::ofstream(stale.dir() / table, std::ios::app) << "# edited after packing\n";
+    a = instantiateWith(stale.dir());
+    EXPECT_TRUE(a.instantiated) << a.log;
+}
+
 }  // namespace
 }  // namespace reliability

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <iosfwd>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -73,5 +74,27 @@ CsvTable readCsvFile(const std::string& path, std::size_t minRows = 2);
 /// Write with round-trip precision (shortest exact representation, locale independent).
 void writeCsv(std::ostream& out, const CsvTable& table, std::string_view comment = "");
 void writeCsvFile(const std::string& path, const CsvTable& table, std::string_view comment = "");
+
+/// The binary form of a CSV table, written at build time beside the CSV it was made from
+/// (`<name>.bin` next to `<name>.csv`) so that loading needs no number parsing. The CSV stays the
+/// source of truth: the binary records the size and a 64-bit hash of the CSV text it encodes and
+/// is used only while that text is unchanged. Layout (little-endian): magic "HSUTABLE", uint32
+/// version (1), uint32 columns, uint64 rows, uint64 CSV size, uint64 CSV hash, uint64 payload
+/// hash; then per column uint32 length + name, uint32 length + unit; then the columns, each
+/// `rows` IEEE doubles. Hashes: FNV-1a 64 over 8-byte little-endian words (tail zero-padded).
+std::string packTable(const CsvTable& table, std::string_view csvText);
+/// Decode packTable's bytes. nullopt if they describe another CSV text (stale binary); throws
+/// TableFormatError naming `source` if corrupt (magic, version, sizes, payload hash) or if the
+/// data break the CSV rules (non-finite value, first column not increasing, < minRows rows).
+std::optional<CsvTable> unpackTable(std::string_view bytes, std::string_view source,
+                                    std::string_view csvText, std::size_t minRows = 2);
+/// `path` with its extension replaced by ".bin".
+std::string binaryTablePath(const std::string& csvPath);
+/// Read a CSV table file (one read of the file), through its binary form (binaryTablePath) when
+/// one is present and matches the CSV text; otherwise parse the CSV. A corrupt binary is refused
+/// (TableFormatError naming the .bin file), a stale one ignored.
+CsvTable readTableFile(const std::string& csvPath, std::size_t minRows = 2);
+/// The whole content of a file; throws TableFormatError naming it if it cannot be read.
+std::string readFileText(const std::string& path);
 
 }  // namespace hsu
