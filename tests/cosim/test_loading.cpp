@@ -626,5 +626,34 @@ TEST(CosimSsd, ConnectionsAgainstCausalityAreRefused) {
     }
 }
 
+// An output folder that cannot be created (under a regular file, so that it fails for root too):
+// the sweep stops with the folder's name before any point runs.
+TEST(CosimCli, UnwritableSweepOutputIsRefusedBeforeAnyPoint) {
+    const fs::path fmus = COSIM_TEST_FMU_DIR;
+    if (!fs::exists(fmus / "hsu.fmu") || !fs::exists(fmus / "hull.fmu")) {
+        GTEST_SKIP() << "hsu.fmu and hull.fmu not built in " << fmus;
+    }
+    const std::string outDir = "/dev/null/sweep";
+    std::vector<std::string> args = {
+        "hsu-cosim",         "sweep", "--fmu-dir", fmus.string(),          "--orifice-mm", "3",
+        "--ground-velocity", "0.3",   "--set",     "hull.sweepDuration=1", "--threads",    "1",
+        "--no-plot",         "--out", outDir};
+    std::vector<char*> argv;
+    for (auto& a : args) {
+        argv.push_back(a.data());
+    }
+    std::FILE* out = std::tmpfile();
+    std::FILE* err = std::tmpfile();
+    EXPECT_NE(runCli(static_cast<int>(argv.size()), argv.data(), out, err), 0);
+    std::rewind(err);
+    std::string text(8192, '\0');
+    text.resize(std::fread(text.data(), 1, text.size(), err));
+    std::fclose(out);
+    std::fclose(err);
+    EXPECT_NE(text.find(outDir), std::string::npos) << text;
+    EXPECT_EQ(text.find("point 1/1"), std::string::npos) << "a point ran:\n" << text;
+    EXPECT_EQ(text.find("rms"), std::string::npos) << text;
+}
+
 }  // namespace
 }  // namespace cosim::test
