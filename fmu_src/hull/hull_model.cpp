@@ -14,6 +14,7 @@
 // The Jacobian is analytic: the hull is linear apart from the lift-off clamp, and the driver's
 // acceleration (the filter input) depends on the wheel-force inputs only, not on the states.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -122,6 +123,7 @@ class HullFmuModel final : public fmu::Model {
         }
         stops_.emplace(p.wheelTravelMax);
         stops_->restore(stopSnapshot_);
+        cacheValid_ = false;
     }
 
     fmu::IntegratorOptions integratorOptions(const fmu::Values&) const override {
@@ -137,6 +139,12 @@ class HullFmuModel final : public fmu::Model {
         // force ~27 internal steps per 1 ms step. Their own tolerance (their outputs are
         // accelerations of order 0.1-1 m/s^2) leaves the weighted rms unchanged (tools/bench,
         // tests/monolithic) and cuts the hull's cost by about a quarter.
+        // The wheel forces come from the HSUs with their derivatives (the master's linear
+        // extrapolation, fmi2SetRealInputDerivatives): their new values at a communication point
+        // are ramped in over the step (fmu::Instance::blendInputs) instead of restarting CVODE,
+        // which keeps its step size and order. Inputs set without a derivative (sample and
+        // hold) still restart.
+        o.restartOnInputChange = false;
         o.absoluteTolerances.assign(kStateCount, o.absoluteTolerance);
         for (std::size_t i = kFilter0; i < kFilter0 + kFilterStates; ++i)
             o.absoluteTolerances[i] = 1e-4;
@@ -179,6 +187,7 @@ class HullFmuModel final : public fmu::Model {
     void initialState(const fmu::Values&, double t, std::span<double> x) override {
         std::fill(x.begin(), x.end(), 0.0);  // static equilibrium, filter at rest
         startTime_ = t;
+        cacheValid_ = false;
         peakWeighted_ = 0.0;
         stopSnapshot_ = {};
         if (stops_) {
@@ -255,7 +264,7 @@ class HullFmuModel final : public fmu::Model {
     // Exact first derivatives of the kinematic outputs (flagged providesOutputDerivative).
     double outputDerivative(const fmu::Values& v, double t, std::span<const double> x,
                             fmu::ValueReference ref) override {
-        const Evaluation e = evaluate(v, t, x);
+        const Evaluation& e = evaluateCached(v, t, x);
         const auto& d = e.hull.derivative;
         const auto& l = hull_->parameters().stationPosition;
         for (std::size_t i = 0; i < kStations; ++i) {
@@ -319,6 +328,7 @@ class HullFmuModel final : public fmu::Model {
         }
         const std::byte* in = bytes.data();
         std::int64_t contacts = 0;
+        cacheValid_ = false;
         std::memcpy(&startTime_, in, sizeof(double));
         std::memcpy(&peakWeighted_, in + sizeof(double), sizeof(double));
         std::memcpy(&contacts, in + 2 * sizeof(double), sizeof contacts);
@@ -368,6 +378,37 @@ class HullFmuModel final : public fmu::Model {
         e.weighted = aw;
         return e;
     }
+
+    // The importer asks for the derivatives of up to 24 outputs at one (t, x, inputs), one
+    // outputDerivative call each: one evaluation serves them all. The key is everything
+    // evaluate() reads (time, states, wheel-force and terrain inputs).
+    static constexpr std::size_t kKeySize = 1 + kStateCount + 3 * kStations;
+    std::array<double, kKeySize> evaluationKey(const fmu::Values& v, double t,
+                                               std::span<const double> x) const {
+        std::array<double, kKeySize> key{};
+        key[0] = t;
+        std::copy(x.begin(), x.end(), key.begin() + 1);
+        for (std::size_t i = 0; i < kStations; ++i) {
+            key[1 + kStateCount + i] = v.real(vr::wheelForce + i);
+            if (!sweepActive()) {
+                key[1 + kStateCount + kStations + i] = v.real(vr::terrainHeight + i);
+                key[1 + kStateCount + 2 * kStations + i] = v.real(vr::terrainRate + i);
+            }
+        }
+        return key;
+    }
+    const Evaluation& evaluateCached(const fmu::Values& v, double t, std::span<const double> x) {
+        const auto key = evaluationKey(v, t, x);
+        if (!cacheValid_ || key != cacheKey_) {
+            cache_ = evaluate(v, t, x);
+            cacheKey_ = key;
+            cacheValid_ = true;
+        }
+        return cache_;
+    }
+    Evaluation cache_;
+    std::array<double, kKeySize> cacheKey_{};
+    bool cacheValid_ = false;  // reset by configure (new parameters)
 
     std::optional<vehicle::HullModel> hull_;
     std::optional<vehicle::SweptSine> sweep_;

@@ -273,6 +273,7 @@ fmi2Status Instance::exitInitializationMode() {
     integrator_.reset();
     needReinit_ = true;
     changedInputs_.clear();
+    forgetSetInputs();
     lastSuccessfulTime_ = time_;
     state_ = kStepComplete;
     computeOutputs();
@@ -296,6 +297,7 @@ fmi2Status Instance::reset() {
     environment_.tolerance = 0.0;
     needReinit_ = needConfigure_ = true;
     changedInputs_.clear();
+    forgetSetInputs();
     outputsValid_ = false;
     state_ = kInstantiated;
     return fmi2OK;
@@ -396,6 +398,7 @@ fmi2Status Instance::setReal(const fmi2ValueReference vr[], std::size_t nvr,
         Values::Slot& s = values_.slot(i);
         if (state_ == kStepComplete) {
             if (v.causality == Causality::Input) {
+                noteInputSet(i);
                 if (!sameWithinRounding(value[k], values_.extrapolated(i, time_)))
                     changedInputs_.push_back(i);
             } else if (value[k] != s.real) {
@@ -409,6 +412,7 @@ fmi2Status Instance::setReal(const fmi2ValueReference vr[], std::size_t nvr,
         }
         s.real = value[k];
         s.realTime = time_;
+        s.blendOffset = s.realCurvature = 0.0;
     }
     if (nvr > 0)
         outputsValid_ = false;
@@ -525,11 +529,15 @@ fmi2Status Instance::setRealInputDerivatives(const fmi2ValueReference vr[], std:
     for (std::size_t k = 0; k < nvr; ++k) {
         const std::size_t i = values_.indexOf(*values_.find(vr[k]));
         Values::Slot& s = values_.slot(i);
-        if (state_ == kStepComplete && s.realDerivative != value[k])
-            changedInputs_.push_back(i);
+        if (state_ == kStepComplete) {
+            noteInputSet(i);
+            if (s.realDerivative != value[k])
+                changedInputs_.push_back(i);
+        }
         s.real = values_.extrapolated(i, time_);  // rebase the extrapolation at the current time
         s.realTime = time_;
         s.realDerivative = value[k];
+        s.blendOffset = s.realCurvature = 0.0;
     }
     if (nvr > 0)
         outputsValid_ = false;
@@ -649,6 +657,57 @@ bool Instance::inputsNeedRestart() const {
     return false;
 }
 
+// Records an input's extrapolated value at the current time before an fmi2SetReal or
+// fmi2SetRealInputDerivatives changes it (once per step).
+void Instance::noteInputSet(std::size_t index) {
+    if (inputNoted_.size() != values_.slots().size()) {
+        inputNoted_.assign(values_.slots().size(), 0);
+        inputBefore_.assign(values_.slots().size(), 0.0);
+        derivativeBefore_.assign(values_.slots().size(), 0.0);
+        setInputs_.reserve(values_.slots().size());
+        blended_.reserve(values_.slots().size());
+    }
+    if (inputNoted_[index] != 0)
+        return;
+    inputNoted_[index] = 1;
+    inputBefore_[index] = values_.extrapolated(index, time_);
+    derivativeBefore_[index] = values_.slot(index).realDerivative;
+    setInputs_.push_back(index);
+}
+
+void Instance::forgetSetInputs() {
+    lastStepSize_ = 0.0;
+    for (const std::size_t i : setInputs_)
+        inputNoted_[i] = 0;
+    setInputs_.clear();
+}
+
+// A step without a CVODE restart (every changed input came with an input derivative): each
+// input set since the last step starts the step at the value it had on its old extrapolation and
+// ramps linearly onto its new extrapolation, which it reaches at the end of the step. The
+// right-hand side stays continuous across the communication point (only its slope changes), so
+// CVODE keeps its step size and order; a jump onto the new line would cost several rejected
+// steps. The ramp changes the input's integral over the step by (old − new)·h/2: the difference
+// between two first-order extrapolations, O(h²), so O(h³) per step.
+void Instance::blendInputs(double h) {
+    for (const std::size_t i : blended_)
+        values_.slot(i).blendOffset = 0.0;
+    blended_.clear();
+    for (const std::size_t i : setInputs_) {
+        Values::Slot& s = values_.slot(i);
+        if (lastStepSize_ > 0.0 && s.realDerivative != 0.0 && derivativeBefore_[i] != 0.0) {
+            const double c = 0.5 * (s.realDerivative - derivativeBefore_[i]) / lastStepSize_;
+            s.realCurvature = std::isfinite(c) ? c : 0.0;
+        }
+        const double offset = inputBefore_[i] - values_.extrapolated(i, time_);
+        if (offset != 0.0 && std::isfinite(offset)) {
+            s.blendOffset = offset;
+            s.blendSpan = h;
+            blended_.push_back(i);
+        }
+    }
+}
+
 fmi2Status Instance::doStep(double tc, double h) {
     if (!std::isfinite(tc) || !std::isfinite(h) || !(h > 0.0)) {
         throw Error("fmi2DoStep: currentCommunicationPoint " + formatReal(tc) +
@@ -667,8 +726,14 @@ fmi2Status Instance::doStep(double tc, double h) {
     ensureConfigured();
     if (!x_.empty()) {
         ensureIntegrator();
-        if (needReinit_ || inputsNeedRestart() || !integrator_->initialised())
-            integrator_->reinit(time_, x_);
+        if (needReinit_ || inputsNeedRestart() || !integrator_->initialised()) {
+            integrator_->reinit(time_, x_);  // inputs jump: no ramp
+            for (const std::size_t i : blended_)
+                values_.slot(i).blendOffset = 0.0;
+            blended_.clear();
+        } else {
+            blendInputs(h);
+        }
         needReinit_ = false;
         changedInputs_.clear();
         xBefore_ = x_;
@@ -677,6 +742,7 @@ fmi2Status Instance::doStep(double tc, double h) {
         } catch (const IntegrationError& e) {
             x_ = xBefore_;
             needReinit_ = true;
+            lastStepSize_ = 0.0;
             if (!e.recoverable())
                 throw Error(std::string("fmi2DoStep: ") + e.what());
             state_ = kStepFailed;
@@ -687,6 +753,8 @@ fmi2Status Instance::doStep(double tc, double h) {
         }
     }
     changedInputs_.clear();  // (also when there are no states)
+    forgetSetInputs();
+    lastStepSize_ = h;  // the input derivatives set before this step are one step old now
     time_ = tout;
     lastSuccessfulTime_ = tout;
     xBefore_ = x_;  // the state at the end of the step

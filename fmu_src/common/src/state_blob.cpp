@@ -220,6 +220,7 @@ void Instance::restoreState(const std::byte* data, std::size_t size) {
     model_->restoreExtra(extra);
     outputsValid_ = state_ != kInitializationMode;  // the saved outputs belong to the saved state
     needReinit_ = true;
+    lastStepSize_ = 0.0;  // no input history across a restore
 }
 
 }  // namespace fmu

@@ -55,9 +55,17 @@ const Variable& Values::checked(ValueReference vr, Type type) const {
 
 double Values::extrapolated(std::size_t index, double t) const {
     const Slot& s = slots_[index];
-    if (s.realDerivative == 0.0)
-        return s.real;
-    return s.real + s.realDerivative * (t - s.realTime);
+    double u = s.real;
+    if (s.realDerivative != 0.0) {
+        const double dt = t - s.realTime;
+        u += (s.realDerivative + s.realCurvature * dt) * dt;
+    }
+    if (s.blendOffset != 0.0) {
+        const double rest = 1.0 - (t - s.realTime) / s.blendSpan;  // 1 at realTime, 0 at the end
+        if (rest > 0.0)
+            u += s.blendOffset * std::min(rest, 1.0);
+    }
+    return u;
 }
 
 double Values::real(ValueReference vr) const {

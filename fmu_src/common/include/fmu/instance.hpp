@@ -111,6 +111,9 @@ class Instance {
     void computeOutputs();
     void ensureIntegrator();
     bool inputsNeedRestart() const;
+    void noteInputSet(std::size_t index);
+    void blendInputs(double h);
+    void forgetSetInputs();
     void rhs(double t, std::span<const double> x, std::span<double> dxdt);
     void createModel();
 
@@ -134,6 +137,13 @@ class Instance {
     bool needReinit_ = true;  // restart CVODE at the next step (discontinuity, restore, save)
     std::vector<std::size_t> changedInputs_;  // inputs that left their extrapolation this step
     bool restartOnInputChange_ = true;        // IntegratorOptions::restartOnInputChange
+    // Inputs set since the last step, with their extrapolation at the step's start before
+    // the set (sized once, at the first set: no allocation per step), and the inputs ramped
+    // from that value onto their new extrapolation in the coming step (Instance::blendInputs).
+    std::vector<std::size_t> setInputs_, blended_;
+    std::vector<double> inputBefore_, derivativeBefore_;
+    double lastStepSize_ = 0.0;  // of the last step without a restart before it (0: none)
+    std::vector<unsigned char> inputNoted_;
     // scratch of fmi2DoStep and fmi2GetRealOutputDerivatives (no allocation per call)
     std::vector<double> xBefore_, derivative_, xShifted_, plus_, minus_, difference_;
     std::vector<Values::Slot> savedSlots_;

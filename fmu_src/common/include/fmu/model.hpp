@@ -48,6 +48,13 @@ class Values {
         double real = 0.0;
         double realDerivative = 0.0;  // inputs: u'
         double realTime = 0.0;        // inputs: t0 of the extrapolation
+        // inputs: a ramp added to the extrapolation, from blendOffset at realTime to 0 at
+        // realTime + blendSpan (fmu::Instance: a smooth input change without a CVODE restart)
+        double blendOffset = 0.0;
+        double blendSpan = 0.0;
+        // inputs: half the second derivative estimated from the last two input derivatives,
+        // u(t) += realCurvature·(t − t0)² (fmu::Instance::blendInputs; 0 otherwise)
+        double realCurvature = 0.0;
         std::int32_t integer = 0;
         bool boolean = false;
         std::string string;
