@@ -297,10 +297,19 @@ void System::readOutputs(std::size_t component, std::vector<double>& into, bool 
 
 void System::setInputs(std::size_t component, bool withDerivatives, double step_s,
                        const std::vector<bool>* steppedThisStep) {
-    Instance& inst = *components_[component].instance;
-    std::vector<fmi2ValueReference> vrs, dvrs;
-    std::vector<double> values, slopes;
-    for (const std::size_t l : components_[component].inputLinks) {
+    Component& c = components_[component];
+    Instance& inst = *c.instance;
+    // scratch kept in the component: after the first step these clear()/push_back() calls
+    // reuse their capacity (no allocation per step)
+    auto& vrs = c.inputVrs;
+    auto& dvrs = c.slopeVrs;
+    auto& values = c.inputValues;
+    auto& slopes = c.inputSlopes;
+    vrs.clear();
+    dvrs.clear();
+    values.clear();
+    slopes.clear();
+    for (const std::size_t l : c.inputLinks) {
         const Link& link = links_[l];
         const bool sourceAhead = steppedThisStep != nullptr && (*steppedThisStep)[link.source];
         if (link.type == VarType::Real) {
@@ -332,8 +341,8 @@ void System::setInputs(std::size_t component, bool withDerivatives, double step_
         inst.setReal(vrs, values);
     }
     if (!dvrs.empty()) {
-        const std::vector<int> order(dvrs.size(), 1);
-        inst.setRealInputDerivatives(dvrs, order, slopes);
+        c.slopeOrders.assign(dvrs.size(), 1);
+        inst.setRealInputDerivatives(dvrs, c.slopeOrders, slopes);
     }
 }
 

@@ -132,6 +132,10 @@ class System {
         std::vector<std::size_t> outputLinks, derivativeLinks, discreteOutputLinks;
         std::vector<double> scratch;
         std::vector<int> orders;
+        // Inputs set before each step (setInputs), kept between steps: no allocation per step.
+        std::vector<fmi2ValueReference> inputVrs, slopeVrs;
+        std::vector<double> inputValues, inputSlopes;
+        std::vector<int> slopeOrders;
     };
     void resolveConnections();
     void setInputs(std::size_t component, bool withDerivatives, double step_s,
