@@ -1,13 +1,12 @@
 #!/usr/bin/env bash
 # The test command: install what is missing, build, and run every test. Three parts, in order:
-#   1. with SANITIZE=1 (off by default until a whole run of it has been checked on this machine):
-#      the unit and FMU tests again in an ASan + UBSan build (BUILD_DIR-asan, Release: see below);
+#   1. the unit and FMU tests again in an ASan + UBSan build (BUILD_DIR-asan, Release: see below);
 #   2. a bounded libFuzzer run of the master's three readers (tests/fuzz/run_fuzzers.sh,
 #      FUZZ_SECONDS per target, default 30; BUILD_DIR-fuzz);
 #   3. the release build (BUILD_DIR, default build) and all its tests, whose ctest summary is the
 #      last thing printed.
 # Any failing part fails the script (after the release run, so its summary is still shown).
-#   SANITIZE=1 runs part 1; FUZZ_SECONDS=0 skips part 2 (e.g. while iterating).
+#   SANITIZE=0 skips part 1 and FUZZ_SECONDS=0 part 2 (e.g. while iterating).
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 root=$(cd "$here/.." && pwd)
@@ -25,7 +24,7 @@ start=$SECONDS
 # and FMU test executables (and the FMUs they load) are built; the FMPy, binary-export and tool
 # tests are left out (a sanitized FMU needs the shared sanitizer runtimes, which plain Python
 # cannot load).
-if [ "${SANITIZE:-0}" != 0 ]; then
+if [ "${SANITIZE:-1}" != 0 ]; then
     asan="$build-asan"
     echo "== ASan + UBSan build: $asan"
     cmake -S "$root" -B "$asan" -DCMAKE_BUILD_TYPE=Release -DHSU_SANITIZE=ON \
