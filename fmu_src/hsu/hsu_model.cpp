@@ -116,6 +116,7 @@ class HsuFmuModel final : public fmu::Model {
             tables.valveCharacteristic = valveCharacteristic(characteristic, p.oilDensity);
 
         try {
+            lastWheel_.reset();
             model_.emplace(p, options, std::move(tables));
         } catch (const hsu::ParameterError& e) {
             throw fmu::Error("parameter '" + e.field() + "' refused: " + e.what());
@@ -166,7 +167,7 @@ class HsuFmuModel final : public fmu::Model {
     }
 
     void outputs(fmu::Values& v, double t, std::span<const double> x) override {
-        const hsu::HsuOutputs o = evaluate(v, t, x[0], /*recoverable=*/false);
+        const hsu::HsuOutputs o = evaluateForOutput(v, t, x[0]);
         v.setReal(kWheelForce, o.wheelForce);
         v.setReal(kStrutForce, o.strutForce);
         v.setReal(kPistonStroke, o.stroke);
@@ -186,13 +187,19 @@ class HsuFmuModel final : public fmu::Model {
         v.setBoolean(kBeyondStop, o.stopForce != 0.0);
     }
 
-    // d(wheelForce)/dt along the motion: a central difference in time of the force, with the
-    // inputs on the same within-step motion as the derivatives and M moved by its flow.
+    // d(wheelForce)/dt along the motion: the inputs on the same within-step motion as the
+    // derivatives, M moved by its flow. Wheel mode: from the core's partials (one evaluation,
+    // the one the outputs were computed from when the importer read them first). Rig mode: a
+    // central difference in time.
     double outputDerivative(const fmu::Values& v, double t, std::span<const double> x,
                             ValueReference vr) override {
         if (vr != kWheelForce)
             throw fmu::Error("no output derivative for value reference " + std::to_string(vr));
         const double M = x[0];
+        if (!rigMode_) {
+            const hsu::HsuOutputs o = evaluateForOutput(v, t, M);
+            return model_->wheelForceRate(o, M, driveSlope(v, t, kWheelTravel, kWheelTravelRate));
+        }
         const double mdot = evaluate(v, t, M, false).massFlow;
         const double dt = 1e-7;
         const double Fp = evaluate(v, t + dt, M + mdot * dt, false).wheelForce;
@@ -209,8 +216,12 @@ class HsuFmuModel final : public fmu::Model {
     static double drive(const fmu::Values& v, double t, ValueReference position,
                         ValueReference rate) {
         const fmu::Values::Slot& s = v.slot(v.indexOf(*v.find(position)));
-        const double slope = s.realDerivative != 0.0 ? s.realDerivative : inputAt(v, t, rate);
-        return s.real + slope * (t - s.realTime);
+        return s.real + driveSlope(v, t, position, rate) * (t - s.realTime);
+    }
+    static double driveSlope(const fmu::Values& v, double t, ValueReference position,
+                             ValueReference rate) {
+        const fmu::Values::Slot& s = v.slot(v.indexOf(*v.find(position)));
+        return s.realDerivative != 0.0 ? s.realDerivative : inputAt(v, t, rate);
     }
     // An input at time t on its importer-given extrapolation (constant without a derivative).
     static double inputAt(const fmu::Values& v, double t, ValueReference vr) {
@@ -232,6 +243,19 @@ class HsuFmuModel final : public fmu::Model {
                 throw fmu::Discard(e.what());
             throw fmu::Error(e.what());
         }
+    }
+
+    // An evaluation for outputs: in wheel mode the last one is kept, keyed by everything the
+    // core reads (delta, d delta/dt, M), since the importer's fmi2GetReal and
+    // fmi2GetRealOutputDerivatives after a step ask for the same point.
+    hsu::HsuOutputs evaluateForOutput(const fmu::Values& v, double t, double M) {
+        if (rigMode_)
+            return evaluate(v, t, M, /*recoverable=*/false);
+        const std::array<double, 3> key = {drive(v, t, kWheelTravel, kWheelTravelRate),
+                                           inputAt(v, t, kWheelTravelRate), M};
+        if (!lastWheel_ || lastWheel_->first != key)
+            lastWheel_.emplace(key, evaluate(v, t, M, /*recoverable=*/false));
+        return lastWheel_->second;
     }
 
     void loadShippedTables() {
@@ -303,6 +327,7 @@ class HsuFmuModel final : public fmu::Model {
     fmu::ModelEnvironment env_;
     hsu::HsuTables shipped_;
     std::optional<hsu::HsuModel> model_;
+    std::optional<std::pair<std::array<double, 3>, hsu::HsuOutputs>> lastWheel_;
     bool rigMode_ = false;
     bool useTables_ = true;
     std::string characteristic_;

@@ -224,6 +224,27 @@ HsuOutputs HsuModel::evaluateWheel(double delta, double deltaRate, double M) con
     return o;
 }
 
+double HsuModel::wheelForceRate(const HsuOutputs& o, double M, double deltaRate) const {
+    const HsuParameters& p = params_;
+    const double delta = o.wheelTravel;
+    double dxdDelta = 0.0, drdDelta = 0.0;  // m/m, 1/m: 0 beyond the stops (x, r held)
+    if (delta >= 0.0 && delta <= deltaMax_) {
+        if (options_.kinematics == Relation::table) {
+            dxdDelta = tables_.stroke->derivative(delta);
+            drdDelta = tables_.leverRatio->derivative(delta);
+        } else {
+            dxdDelta = o.leverRatio;  // Eq. 22
+            drdDelta = leverRatioSlopeAtRotation(rotationAtWheelTravel(delta, p), p);
+        }
+    }
+    const double dxdt = dxdDelta * deltaRate;  // m/s
+    const double dp1dt = o.cavitating ? 0.0
+                                      : chamber1PressureEosPerMass(o.stroke, p) * o.massFlow +
+                                            chamber1PressureEosPerStroke(o.stroke, M, p) * dxdt;
+    return ap1_ * (o.leverRatio * dp1dt + o.p1 * drdDelta * deltaRate) +
+           stopForcePerTravel(delta, p) * deltaRate;
+}
+
 double HsuModel::massFlow(double x, double M) const {
     return evaluate(x, 0.0, M).massFlow;
 }

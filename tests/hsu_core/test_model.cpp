@@ -214,6 +214,37 @@ TEST(HsuCoreModel, WheelModeLeverStopsAndClipping) {
     EXPECT_NEAR(reb.wheelForce, 75e5 * M_PI / 4 * 0.0144 * independentLever(0.0) - 1e5, 1e-3);
 }
 
+// d(wheelForce)/dt from the partials against a central difference in time of evaluateWheel
+// along the same motion (delta moving at its slope, M at its flow), for both kinematic and
+// table paths, inside the travel, beyond both stops, at rest and on the cavitation floor.
+TEST(HsuCoreModel, WheelForceRateMatchesTimeDifference) {
+    for (auto rel : {hsu::Relation::exact, hsu::Relation::table}) {
+        hsu::HsuModelOptions opt;
+        opt.floatingPiston = opt.valve = opt.kinematics = rel;
+        const hsu::HsuModel model(hsu::HsuParameters{}, opt);
+        const double dMax = model.maxWheelTravel();
+        int cavitating = 0;
+        for (double d : {0.02, 0.1, 0.2, 0.3, 0.39, dMax + 0.01, -0.02})
+            for (double rate : {-0.8, -0.1, 0.0, 0.3, 1.2})
+                for (double dm : {-0.03, -0.002, 0.0, 0.002, 0.012}) {
+                    const double dc = std::clamp(d, 0.0, dMax);
+                    const double m = model.staticTransferredMass(model.arm(dc).stroke) + dm;
+                    const auto o = model.evaluateWheel(d, rate, m);
+                    cavitating += o.cavitating;
+                    const double h = 1e-7;  // s
+                    const double fp =
+                        model.evaluateWheel(d + rate * h, rate, m + o.massFlow * h).wheelForce;
+                    const double fm =
+                        model.evaluateWheel(d - rate * h, rate, m - o.massFlow * h).wheelForce;
+                    const double fd = (fp - fm) / (2 * h);
+                    const double an = model.wheelForceRate(o, m, rate);
+                    EXPECT_NEAR(an, fd, 1e-5 * std::abs(fd) + 1.0)
+                        << "delta " << d << " rate " << rate << " dM " << dm;
+                }
+        EXPECT_GT(cavitating, 0);  // the floor case was exercised (dM = 12 g at small delta)
+    }
+}
+
 // ---- rig runs with a fixed-step RK4 written here --------------------------------------------
 
 struct RigSample {

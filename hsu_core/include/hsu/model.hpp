@@ -106,6 +106,16 @@ class HsuModel {
     /// u = r(delta) d delta/dt inside the travel and 0 beyond the stops; stop forces added.
     HsuOutputs evaluateWheel(double wheelTravel_m, double wheelTravelRate_m_s,
                              double transferredMass_kg) const;
+    /// d(wheelForce)/dt in wheel mode along a motion: the wheel travel moving at
+    /// wheelTravelSlope (m/s) and M at its own flow o.massFlow; `o` is evaluateWheel's result at
+    /// (delta, ddelta/dt, M). N/s. With F = P1 ap1 r(delta) + F_stop(delta):
+    ///   dF/dt = ap1 r dP1/dt + ap1 P1 (dr/ddelta) ddelta/dt + (dF_stop/ddelta) ddelta/dt,
+    ///   dP1/dt = (dP1/dM) dM/dt + (dP1/dx)(dx/ddelta) ddelta/dt   (0 on the cavitation floor);
+    /// beyond a stop x and r are held (their delta-derivatives are 0). The partials are those of
+    /// the selected paths (table interpolants or closed forms), so it is the exact time
+    /// derivative of what evaluateWheel returns, away from its kinks.
+    double wheelForceRate(const HsuOutputs& o, double transferredMass_kg,
+                          double wheelTravelSlope_m_s) const;
     /// dM/dt only (same as evaluateStroke(...).massFlow).
     double massFlow(double stroke_m, double transferredMass_kg) const;
 
