@@ -36,58 +36,23 @@ struct TwoMass {
 
 std::string ssdText(const TwoMass& p, const std::string& massSource = "mass.fmu",
                     const std::string& extraConnector = "") {
-    return R"(<?xml version="1.0" encoding="UTF-8"?>
-<ssd:SystemStructureDescription version="1.0" name="two-mass"
-    xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"
-    xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon"
-    xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues">
-  <ssd:System name="oscillator">
-    <ssd:Elements>
-      <ssd:Component name="body" source=")" +
-           massSource + R"(">
-        <ssd:Connectors>
-          <ssd:Connector name="force" kind="input"><ssc:Real unit="N"/></ssd:Connector>
+    TwoMassSsdOptions o;
+    o.massSource = massSource;
+    o.bodyConnectorsXml =
+        R"(          <ssd:Connector name="force" kind="input"><ssc:Real unit="N"/></ssd:Connector>
           <ssd:Connector name="x" kind="output"><ssc:Real unit="m"/></ssd:Connector>
           <ssd:Connector name="v" kind="output"><ssc:Real unit="m/s"/></ssd:Connector>)" +
-           extraConnector + R"(
-        </ssd:Connectors>
-        <ssd:ParameterBindings><ssd:ParameterBinding><ssd:ParameterValues>
-          <ssv:ParameterSet version="1.0" name="body"><ssv:Parameters>
-            <ssv:Parameter name="mass"><ssv:Real value=")" +
-           std::to_string(p.m1) + R"("/></ssv:Parameter>
-            <ssv:Parameter name="x0"><ssv:Real value=")" +
-           std::to_string(p.x10) + R"("/></ssv:Parameter>
-            <ssv:Parameter name="v0"><ssv:Real value=")" +
-           std::to_string(p.v10) + R"("/></ssv:Parameter>
-          </ssv:Parameters></ssv:ParameterSet>
-        </ssd:ParameterValues></ssd:ParameterBinding></ssd:ParameterBindings>
-      </ssd:Component>
-      <ssd:Component name="coupler" source="coupler.fmu">
-        <ssd:ParameterBindings><ssd:ParameterBinding><ssd:ParameterValues>
-          <ssv:ParameterSet version="1.0" name="coupler"><ssv:Parameters>
-            <ssv:Parameter name="mass"><ssv:Real value=")" +
-           std::to_string(p.m2) + R"("/></ssv:Parameter>
-            <ssv:Parameter name="stiffness"><ssv:Real value=")" +
-           std::to_string(p.k) + R"("/></ssv:Parameter>
-            <ssv:Parameter name="damping"><ssv:Real value=")" +
-           std::to_string(p.c) + R"("/></ssv:Parameter>
-            <ssv:Parameter name="x0"><ssv:Real value=")" +
-           std::to_string(p.x20) + R"("/></ssv:Parameter>
-            <ssv:Parameter name="v0"><ssv:Real value=")" +
-           std::to_string(p.v20) + R"("/></ssv:Parameter>
-          </ssv:Parameters></ssv:ParameterSet>
-        </ssd:ParameterValues></ssd:ParameterBinding></ssd:ParameterBindings>
-      </ssd:Component>
-    </ssd:Elements>
-    <ssd:Connections>
-      <ssd:Connection startElement="body" startConnector="x" endElement="coupler" endConnector="x1"/>
-      <ssd:Connection startElement="body" startConnector="v" endElement="coupler" endConnector="v1"/>
-      <ssd:Connection startElement="coupler" startConnector="force1" endElement="body" endConnector="force"/>
-    </ssd:Connections>
-  </ssd:System>
-  <ssd:DefaultExperiment startTime="0" stopTime="1"/>
-</ssd:SystemStructureDescription>
-)";
+        extraConnector + "\n";
+    o.bodyParameters = {{"mass", std::to_string(p.m1)},
+                        {"x0", std::to_string(p.x10)},
+                        {"v0", std::to_string(p.v10)}};
+    o.couplerParameters = {{"mass", std::to_string(p.m2)},
+                           {"stiffness", std::to_string(p.k)},
+                           {"damping", std::to_string(p.c)},
+                           {"x0", std::to_string(p.x20)},
+                           {"v0", std::to_string(p.v20)}};
+    o.stopTime = "1";
+    return twoMassSsdXml(o);
 }
 
 class CosimAlgorithm : public ::testing::Test {

@@ -24,24 +24,6 @@ extern char** environ;
 namespace cosim::test {
 namespace {
 
-const char* kTwoMassSsd = R"(<?xml version="1.0" encoding="UTF-8"?>
-<ssd:SystemStructureDescription version="1.0" name="two-mass"
-    xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription">
-  <ssd:System name="oscillator">
-    <ssd:Elements>
-      <ssd:Component name="body" source="mass.fmu"/>
-      <ssd:Component name="coupler" source="coupler.fmu"/>
-    </ssd:Elements>
-    <ssd:Connections>
-      <ssd:Connection startElement="body" startConnector="x" endElement="coupler" endConnector="x1"/>
-      <ssd:Connection startElement="body" startConnector="v" endElement="coupler" endConnector="v1"/>
-      <ssd:Connection startElement="coupler" startConnector="force1" endElement="body" endConnector="force"/>
-    </ssd:Connections>
-  </ssd:System>
-  <ssd:DefaultExperiment startTime="0" stopTime="0.5"/>
-</ssd:SystemStructureDescription>
-)";
-
 std::string quote(const std::string& s) {
     std::string out = "'";
     for (const char c : s) {
@@ -66,7 +48,7 @@ class CosimStudy : public ::testing::Test {
         box_ = std::make_unique<Sandbox>("study");
         makeFmu(box_->in("mass.fmu"), Kind::mass);
         makeFmu(box_->in("coupler.fmu"), Kind::coupler);
-        writeText(box_->in("two-mass.ssd"), kTwoMassSsd);
+        writeText(box_->in("two-mass.ssd"), twoMassSsdXml());
         // mpirun keeps its session folder in TMPDIR: a plain one (the sandbox's has a space).
         setenv("TMPDIR", "/tmp", 1);
         setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
@@ -97,6 +79,19 @@ range = "0:2:1"
 [metrics]
 collect = ["body.x", "coupler.force1", "coupler.v"]
 )";
+
+// 20 points (coupler.stiffness 10..200) at the given step: slow enough to stop in the middle.
+std::string longStudy(const std::string& step) {
+    return "\n[settings]\nstep = " + step + R"(
+
+[[parameter]]
+variable = "coupler.stiffness"
+range = "10:200:10"
+
+[metrics]
+collect = ["body.x", "coupler.force1"]
+)";
+}
 
 TEST(CosimLatinHypercube, DeterministicStratifiedAndWithinBounds) {
     const auto a = latinHypercube(50, 3, 42);
@@ -303,17 +298,7 @@ pid_t spawn(const std::vector<std::string>& argv, const fs::path& log) {
 
 TEST_F(CosimStudy, InterruptKeepsFinishedRowsAndResumeCompletesTheSameTable) {
     // 20 points of a fine-stepped oscillator: slow enough to interrupt in the middle.
-    const fs::path f = study("long.toml", R"(
-[settings]
-step = 4e-5
-
-[[parameter]]
-variable = "coupler.stiffness"
-range = "10:200:10"
-
-[metrics]
-collect = ["body.x", "coupler.force1"]
-)");
+    const fs::path f = study("long.toml", longStudy("4e-5"));
     const std::string out = (box_->root() / "r").string();
     const pid_t pid =
         spawn({COSIM_TEST_HSU_COSIM, "study", f.string(), "--threads", "2", "--out", out},
@@ -458,17 +443,7 @@ TEST_F(CosimStudy, MpiRankKilledKeepsFinishedPointsAndResumeCompletesTheTable) {
     if (std::string(COSIM_TEST_MPIEXEC).empty()) {
         GTEST_SKIP() << "built without MPI (HSU_WITH_MPI=OFF or libopenmpi-dev missing)";
     }
-    const fs::path f = study("long.toml", R"(
-[settings]
-step = 1e-5
-
-[[parameter]]
-variable = "coupler.stiffness"
-range = "10:200:10"
-
-[metrics]
-collect = ["body.x", "coupler.force1"]
-)");
+    const fs::path f = study("long.toml", longStudy("1e-5"));
     const std::string out = (box_->root() / "killed").string();
     const pid_t mpirun = spawn({COSIM_TEST_MPIEXEC, "--oversubscribe", "-n", "3",
                                 COSIM_TEST_HSU_COSIM, "study", f.string(), "--out", out},

@@ -216,4 +216,76 @@ inline fs::path makeFmu(const fs::path& file, Kind kind, const FmuOptions& o = {
     return file;
 }
 
+// ---- the two-mass system structure (the test FMUs' body and coupler, connected) ----
+
+struct SsdParameter {
+    std::string name;
+    std::string value;
+};
+
+struct TwoMassSsdOptions {
+    std::string massSource = "mass.fmu";
+    std::string bodyConnectorsXml;  ///< whole lines inside the body's <ssd:Connectors>; empty: none
+    std::vector<SsdParameter> bodyParameters;     ///< bound on the body; empty: no binding
+    std::vector<SsdParameter> couplerParameters;  ///< bound on the coupler; empty: no binding
+    std::string stopTime = "0.5";
+};
+
+/// The .ssd text of the two-mass oscillator: body (mass FMU) and coupler connected by x, v and
+/// force. The ssc/ssv namespaces are declared only when connectors/parameters are given.
+inline std::string twoMassSsdXml(const TwoMassSsdOptions& o = {}) {
+    const bool parameters = !o.bodyParameters.empty() || !o.couplerParameters.empty();
+    std::ostringstream s;
+    s << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+         "<ssd:SystemStructureDescription version=\"1.0\" name=\"two-mass\"\n"
+         "    xmlns:ssd=\"http://ssp-standard.org/SSP1/SystemStructureDescription\"";
+    if (!o.bodyConnectorsXml.empty()) {
+        s << "\n    xmlns:ssc=\"http://ssp-standard.org/SSP1/SystemStructureCommon\"";
+    }
+    if (parameters) {
+        s << "\n    xmlns:ssv=\"http://ssp-standard.org/SSP1/SystemStructureParameterValues\"";
+    }
+    s << ">\n  <ssd:System name=\"oscillator\">\n    <ssd:Elements>\n";
+    const auto component = [&s](const std::string& name, const std::string& source,
+                                const std::string& connectorsXml,
+                                const std::vector<SsdParameter>& bound) {
+        s << "      <ssd:Component name=\"" << name << "\" source=\"" << source << "\"";
+        if (connectorsXml.empty() && bound.empty()) {
+            s << "/>\n";
+            return;
+        }
+        s << ">\n";
+        if (!connectorsXml.empty()) {
+            s << "        <ssd:Connectors>\n" << connectorsXml << "        </ssd:Connectors>\n";
+        }
+        if (!bound.empty()) {
+            s << "        <ssd:ParameterBindings><ssd:ParameterBinding><ssd:ParameterValues>\n"
+              << "          <ssv:ParameterSet version=\"1.0\" name=\"" << name
+              << "\"><ssv:Parameters>\n";
+            for (const auto& p : bound) {
+                s << "            <ssv:Parameter name=\"" << p.name << "\"><ssv:Real value=\""
+                  << p.value << "\"/></ssv:Parameter>\n";
+            }
+            s << "          </ssv:Parameters></ssv:ParameterSet>\n"
+                 "        </ssd:ParameterValues></ssd:ParameterBinding></ssd:ParameterBindings>\n";
+        }
+        s << "      </ssd:Component>\n";
+    };
+    component("body", o.massSource, o.bodyConnectorsXml, o.bodyParameters);
+    component("coupler", "coupler.fmu", "", o.couplerParameters);
+    s << "    </ssd:Elements>\n"
+         "    <ssd:Connections>\n"
+         "      <ssd:Connection startElement=\"body\" startConnector=\"x\" "
+         "endElement=\"coupler\" endConnector=\"x1\"/>\n"
+         "      <ssd:Connection startElement=\"body\" startConnector=\"v\" "
+         "endElement=\"coupler\" endConnector=\"v1\"/>\n"
+         "      <ssd:Connection startElement=\"coupler\" startConnector=\"force1\" "
+         "endElement=\"body\" endConnector=\"force\"/>\n"
+         "    </ssd:Connections>\n"
+         "  </ssd:System>\n"
+         "  <ssd:DefaultExperiment startTime=\"0\" stopTime=\""
+      << o.stopTime << "\"/>\n</ssd:SystemStructureDescription>\n";
+    return s.str();
+}
+
 }  // namespace cosim::test

@@ -13,38 +13,15 @@
 namespace cosim::test {
 namespace {
 
-const char* kTwoMassSsd = R"(<?xml version="1.0" encoding="UTF-8"?>
-<ssd:SystemStructureDescription version="1.0" name="two-mass"
-    xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"
-    xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues">
-  <ssd:System name="oscillator">
-    <ssd:Elements>
-      <ssd:Component name="body" source="mass.fmu">
-        <ssd:ParameterBindings><ssd:ParameterBinding><ssd:ParameterValues>
-          <ssv:ParameterSet version="1.0" name="body"><ssv:Parameters>
-            <ssv:Parameter name="x0"><ssv:Real value="0.1"/></ssv:Parameter>
-          </ssv:Parameters></ssv:ParameterSet>
-        </ssd:ParameterValues></ssd:ParameterBinding></ssd:ParameterBindings>
-      </ssd:Component>
-      <ssd:Component name="coupler" source="coupler.fmu"/>
-    </ssd:Elements>
-    <ssd:Connections>
-      <ssd:Connection startElement="body" startConnector="x" endElement="coupler" endConnector="x1"/>
-      <ssd:Connection startElement="body" startConnector="v" endElement="coupler" endConnector="v1"/>
-      <ssd:Connection startElement="coupler" startConnector="force1" endElement="body" endConnector="force"/>
-    </ssd:Connections>
-  </ssd:System>
-  <ssd:DefaultExperiment startTime="0" stopTime="0.5"/>
-</ssd:SystemStructureDescription>
-)";
-
 class CosimSweep : public ::testing::Test {
   protected:
     void SetUp() override {
         box_ = std::make_unique<Sandbox>("sweep");
         makeFmu(box_->in("mass.fmu"), Kind::mass);
         makeFmu(box_->in("coupler.fmu"), Kind::coupler);
-        writeText(box_->in("two-mass.ssd"), kTwoMassSsd);
+        TwoMassSsdOptions ssd;
+        ssd.bodyParameters = {{"x0", "0.1"}};
+        writeText(box_->in("two-mass.ssd"), twoMassSsdXml(ssd));
     }
     std::vector<std::vector<Assignment>> grid() const {
         std::vector<std::vector<Assignment>> points;
