@@ -1,6 +1,9 @@
 #include "call_timer.hpp"
 
 #include <chrono>
+#if defined(__x86_64__) || defined(__i386__)
+#include <x86intrin.h>
+#endif
 #include <stdexcept>
 
 namespace bench {
@@ -9,12 +12,37 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// The time stamp counter where there is one (constant rate on current x86; a read costs about
+// half a steady_clock::now() here), else steady_clock in nanoseconds. Ticks are converted to
+// seconds by ticksPerSecond(), calibrated once against steady_clock.
+std::int64_t ticks() {
+#if defined(__x86_64__) || defined(__i386__)
+    return static_cast<std::int64_t>(__rdtsc());
+#else
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch())
+        .count();
+#endif
+}
+
+double calibrateTicksPerSecond() {
+    const auto t0 = Clock::now();
+    const std::int64_t k0 = ticks();
+    while (Clock::now() - t0 < std::chrono::milliseconds(50)) {
+    }
+    const std::int64_t k1 = ticks();
+    return static_cast<double>(k1 - k0) / std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+double ticksPerSecond() {
+    static const double rate = calibrateTicksPerSecond();  // benchmark tool, not an FMU
+    return rate;
+}
+
 class Scope {
   public:
-    Scope(CallStats* stats, Call c) : stats_(stats), call_(c), start_(Clock::now()) {}
+    Scope(CallStats* stats, Call c) : stats_(stats), call_(c), start_(ticks()) {}
     ~Scope() {
-        const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - start_);
-        stats_->ns[CallStats::idx(call_)].fetch_add(ns.count(), std::memory_order_relaxed);
+        stats_->ticks[CallStats::idx(call_)].fetch_add(ticks() - start_, std::memory_order_relaxed);
         stats_->calls[CallStats::idx(call_)].fetch_add(1, std::memory_order_relaxed);
     }
     Scope(const Scope&) = delete;
@@ -23,7 +51,7 @@ class Scope {
   private:
     CallStats* stats_;
     Call call_;
-    Clock::time_point start_;
+    std::int64_t start_;
 };
 
 template <int K>
@@ -101,12 +129,16 @@ std::string_view callName(Call c) {
 }
 
 void CallStats::reset() {
-    for (auto& v : ns) {
+    for (auto& v : ticks) {
         v = 0;
     }
     for (auto& v : calls) {
         v = 0;
     }
+}
+
+double CallStats::seconds(Call c) const {
+    return static_cast<double>(ticks[idx(c)].load()) / ticksPerSecond();
 }
 
 void instrument(const cosim::Fmu& fmu, CallStats& stats) {
@@ -134,9 +166,9 @@ void instrument(const cosim::Fmu& fmu, CallStats& stats) {
 double clockPairCost_s() {
     constexpr int n = 200000;
     const auto start = Clock::now();
-    Clock::rep sink = 0;
+    std::int64_t sink = 0;
     for (int i = 0; i < n; ++i) {
-        sink += (Clock::now() - Clock::now()).count();
+        sink += ticks() - ticks();
     }
     const double total = std::chrono::duration<double>(Clock::now() - start).count();
     return sink == 12345 ? 0.0 : total / n;  // (use the sum so the loop is not removed)

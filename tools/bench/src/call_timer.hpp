@@ -25,13 +25,13 @@ enum class Call : std::size_t {
 inline constexpr std::size_t kCallKinds = static_cast<std::size_t>(Call::count);
 std::string_view callName(Call c);
 
-/// Accumulated nanoseconds and call counts per kind (relaxed atomics: threads may share it).
+/// Accumulated clock ticks and call counts per kind (relaxed atomics: threads may share it).
 struct CallStats {
-    std::array<std::atomic<std::int64_t>, kCallKinds> ns{};
+    std::array<std::atomic<std::int64_t>, kCallKinds> ticks{};
     std::array<std::atomic<std::int64_t>, kCallKinds> calls{};
 
     void reset();
-    double seconds(Call c) const { return 1e-9 * static_cast<double>(ns[idx(c)].load()); }
+    double seconds(Call c) const;
     std::int64_t count(Call c) const { return calls[idx(c)].load(); }
     static constexpr std::size_t idx(Call c) { return static_cast<std::size_t>(c); }
 };
@@ -41,7 +41,7 @@ struct CallStats {
 void instrument(const cosim::Fmu& fmu, CallStats& stats);
 inline constexpr int kSlots = 4;
 
-/// Cost of one steady_clock::now() pair, s (to judge the instrumentation's own share).
+/// Cost of one pair of the wrappers' clock reads, s (to judge the instrumentation's own share).
 double clockPairCost_s();
 
 }  // namespace bench
