@@ -130,8 +130,13 @@ class HsuFmuModel final : public fmu::Model {
 
     fmu::IntegratorOptions integratorOptions(const fmu::Values&) const override {
         fmu::IntegratorOptions o;
-        o.relativeTolerance = 1e-6;  // fmi2SetupExperiment's tolerance overrides it
-        o.absoluteTolerance = 1e-9;  // kg on M (static M is of order 0.05-0.8 kg); E is rtol-bound
+        // fmi2SetupExperiment's tolerance overrides the relative one. 1e-5 on M (static M is of
+        // order 0.05-0.8 kg; 1e-8 kg is ~10 Pa of P1, ~0.1 N of wheel force; E is rtol-bound)
+        // moves the ride sweep's weighted rms by at most 0.03 % of its value against 1e-6 /
+        // 1e-9 kg, a tenth of the co-simulation's own coupling error, at 23 % less work per
+        // sweep point (README, Performance: tolerance table).
+        o.relativeTolerance = 1e-5;
+        o.absoluteTolerance = 1e-8;  // kg
         o.maxSteps = 50000;
         // The unit is a first-order stiff system driven by position inputs: crossing a
         // communication point where the master sets new inputs needs no CVODE restart, and

@@ -128,7 +128,12 @@ class HullFmuModel final : public fmu::Model {
 
     fmu::IntegratorOptions integratorOptions(const fmu::Values&) const override {
         fmu::IntegratorOptions o;
-        o.relativeTolerance = 1e-6;
+        // 1e-5 (and 1e-7 m, m/s, rad, rad/s on the hull and wheel states, 1e-8 on the ride
+        // integrals) moves the weighted rms by at most 0.03 % of its value against 1e-6 / 1e-8,
+        // a tenth of the co-simulation's coupling error, with 16 % less work per sweep point
+        // (README, Performance: tolerance table). fmi2SetupExperiment's tolerance overrides
+        // the relative one.
+        o.relativeTolerance = 1e-5;
         o.absoluteTolerance = 1e-8;
         o.maxSteps = 200000;
         o.linearSolver = fmu::LinearSolverKind::Band;
@@ -146,6 +151,8 @@ class HullFmuModel final : public fmu::Model {
         // hold) still restart.
         o.restartOnInputChange = false;
         o.absoluteTolerances.assign(kStateCount, o.absoluteTolerance);
+        for (std::size_t i = 0; i < kHullStates; ++i)
+            o.absoluteTolerances[i] = 1e-7;
         for (std::size_t i = kFilter0; i < kFilter0 + kFilterStates; ++i)
             o.absoluteTolerances[i] = 1e-4;
         return o;
