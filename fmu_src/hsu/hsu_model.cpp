@@ -80,6 +80,13 @@ class HsuFmuModel final : public fmu::Model {
 
     std::size_t stateCount() const override { return 2; }
 
+    // fmi2Reset keeps the tables read from resources/ and the built model: configure() rebuilds
+    // the model only if the parameters differ from the ones it was built with, as after creation.
+    bool resetKeepingResources() override {
+        lastWheel_.reset();
+        return true;
+    }
+
     void configure(const fmu::Values& v) override {
         hsu::HsuParameters p;
         const auto fields = hsu::parameterFields();

@@ -112,6 +112,40 @@ TEST(HsuFmuInstances, SixOnTwoThreadsMatchOneAlone) {
     }
 }
 
+// fmi2Reset keeps the tables read from resources/ and the built model; what a reset instance
+// computes must still be what a new instance computes: after a run with a 1 mm orifice, reset
+// and run with the defaults gives a fresh instance's forces bit for bit, and reset and given
+// 1 mm again repeats the first run.
+TEST(HsuFmuReset, ARunAfterResetIsANewInstancesRun) {
+    constexpr int n = 600;
+    auto run = [&](Hsu& h, bool smallOrifice) {
+        if (smallOrifice) {
+            EXPECT_EQ(h.setReal("preOrificeDiameter", 1e-3), fmi2OK);
+        }
+        initWheel(h, travel(0, 0), travelRate(0, 0));
+        auto F = drive(h, 0, 0, n);
+        F.push_back(h.real("dissipatedEnergy"));
+        const fmi2ValueReference vr = hsu_test::fmu().ref("wheelForce");
+        const fmi2Integer order = 1;
+        double dFdt = 0.0;
+        EXPECT_EQ(Hsu::lib().GetRealOutputDerivatives(h.c, &vr, 1, &order, &dFdt), fmi2OK);
+        F.push_back(dFdt);
+        return F;
+    };
+    auto same = [](const std::vector<double>& a, const std::vector<double>& b) {
+        return a.size() == b.size() &&
+               std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+    };
+    Hsu fresh("fresh"), reused("reused");
+    const auto defaults = run(fresh, false);
+    const auto small = run(reused, true);
+    ASSERT_FALSE(same(small, defaults));  // the orifice matters, so the comparison can fail
+    ASSERT_EQ(Hsu::lib().Reset(reused.c), fmi2OK);
+    EXPECT_TRUE(same(run(reused, false), defaults)) << "defaults after a 1 mm run and reset";
+    ASSERT_EQ(Hsu::lib().Reset(reused.c), fmi2OK);
+    EXPECT_TRUE(same(run(reused, true), small)) << "1 mm again after reset";
+}
+
 // fmi2GetFMUstate / fmi2SetFMUstate and serialize / deserialize continue bit-identically.
 TEST(HsuFmuState, SaveRestoreAndSerializeContinueBitIdentically) {
     Hsu hsu;

@@ -290,7 +290,8 @@ fmi2Status Instance::terminate() {
 
 fmi2Status Instance::reset() {
     values_.resetToStart();
-    createModel();
+    if (!model_ || !model_->resetKeepingResources())
+        createModel();
     time_ = startTime_ = lastSuccessfulTime_ = 0.0;
     stopTimeDefined_ = toleranceDefined_ = false;
     stopTime_ = tolerance_ = 0.0;

@@ -133,6 +133,11 @@ class Model {
     // Extra internal data to save with an FMU state (anything not in x or the variables).
     virtual std::vector<std::byte> saveExtra() const { return {}; }
     virtual void restoreExtra(std::span<const std::byte>) {}
+
+    // fmi2Reset: a model that can return to its just-created state while keeping what it loaded
+    // from resources/ does so and returns true (the instance keeps it; configure follows as after
+    // creation). false, the default: the instance creates a new model.
+    virtual bool resetKeepingResources() { return false; }
 };
 
 // ---- supplied by each FMU (one of each per shared object) ----
