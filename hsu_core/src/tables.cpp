@@ -52,6 +52,7 @@ std::vector<double> valveTableGrid(const HsuParameters& p, std::size_t points, d
     } else {
         kinks.push_back(p.valveCrackPressure + p.valveSpringRate * p.valveMaxLift / as);
     }
+    const auto uniformEnd = static_cast<std::ptrdiff_t>(grid.size());
     for (const double pk : kinks) {
         if (!(pk > 0.0 && pk < maxDeltaP))
             continue;
@@ -63,7 +64,9 @@ std::vector<double> valveTableGrid(const HsuParameters& p, std::size_t points, d
                 grid.push_back(pk + d);
         }
     }
-    std::sort(grid.begin(), grid.end());
+    // the uniform part is sorted already: sort the few refinement points and merge them in
+    std::sort(grid.begin() + uniformEnd, grid.end());
+    std::inplace_merge(grid.begin(), grid.begin() + uniformEnd, grid.end());
     std::vector<double> out;
     for (const double g : grid) {
         if (out.empty() || g - out.back() > 1e-6 * step)
