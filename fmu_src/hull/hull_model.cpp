@@ -236,7 +236,7 @@ class HullFmuModel final : public fmu::Model {
     }
 
     void outputs(fmu::Values& v, double t, std::span<const double> x) override {
-        const Evaluation e = evaluate(v, t, x);
+        const Evaluation& e = evaluateCached(v, t, x);  // the output derivatives read it next
         const auto& s = e.state;
         for (std::size_t i = 0; i < kStations; ++i) {
             v.setReal(vr::wheelTravel + i, e.travel.travel[i]);
