@@ -198,19 +198,40 @@ class Bench {
             "co-simulation 1 ms:    a_w = %.6f (%.3f %% off), wall %.3f s (worst %.3f s), "
             "cpu %.3f s\n",
             co.value, 100 * coErr, co.best_s, co.worst_s, co.bestCpu_s);
-        // the loosest monolithic tolerance still inside 0.5 %, for the record
+        // looser monolithic tolerances: the cheapest one still inside 0.5 % is the other
+        // reading of "at equal accuracy" (both within 0.5 % of the reference)
+        double cheapest_s = 0.0, cheapestRtol = 0.0, cheapestErr = 0.0;
         for (const double rtol : {1e-4, 1e-5}) {
             monolithic::RunSettings loose;
             loose.relativeTolerance = rtol;
             loose.absoluteTolerance = rtol * 1e-3;
             try {
-                const auto lr = m.run(loose);
+                double best = 1e300, value = 0.0;
+                for (int r = 0; r < o_.repeat; ++r) {
+                    const auto lr = m.run(loose);
+                    best = std::min(best, lr.wall_s);
+                    value = lr.wkRms_m_s2;
+                }
+                const double err = std::fabs(value / reference_ - 1.0);
                 std::printf("monolithic rtol %.0e:  a_w = %.6f (%.3f %% off), wall %.3f s\n", rtol,
-                            lr.wkRms_m_s2, 100 * std::fabs(lr.wkRms_m_s2 / reference_ - 1.0),
-                            lr.wall_s);
+                            value, 100 * err, best);
+                if (err < 5e-3 && (cheapest_s == 0.0 || best < cheapest_s)) {
+                    cheapest_s = best;
+                    cheapestRtol = rtol;
+                    cheapestErr = err;
+                }
             } catch (const std::exception& e) {
                 std::printf("monolithic rtol %.0e: failed: %s\n", rtol, e.what());
             }
+        }
+        if (cheapest_s > 0.0) {
+            const double r = co.best_s / cheapest_s;
+            rows_.push_back(
+                {"co-simulation / cheapest monolithic within 0.5 %", fmt::format("{:.2f}", r),
+                 fmt::format("{:.3f} s / {:.3f} s (rtol {:.0e}, errors {:.3f} %, "
+                             "{:.3f} %)",
+                             co.best_s, cheapest_s, cheapestRtol, 100 * coErr, 100 * cheapestErr),
+                 "<= 2.0", r <= 2.0 && coErr < 5e-3});
         }
         std::printf("\n");
         const double ratio = co.best_s / mono.best_s;
@@ -387,8 +408,8 @@ class Bench {
                     sysconf(_SC_NPROCESSORS_ONLN));
         rows_.push_back({"sweep speed-up, 2 threads vs 1 (60 points)",
                          fmt::format("{:.2f}", speedup),
-                         fmt::format("{:.3f} s / {:.3f} s, load {:.1f}; machine ceiling {:.2f}", one,
-                                     two, load[0], ceiling),
+                         fmt::format("{:.3f} s / {:.3f} s, load {:.1f}; machine ceiling {:.2f}",
+                                     one, two, load[0], ceiling),
                          ">= 1.8", speedup >= 1.8});
     }
 
