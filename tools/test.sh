@@ -17,18 +17,20 @@ start=$SECONDS
 
 "$here/setup.sh" "$build"
 
-# 1. ASan + UBSan, CMAKE_BUILD_TYPE=Release. Under the sanitizers GCC 12's -Wmaybe-uninitialized
-# reports false positives (inside <regex> with RelWithDebInfo, inside std::variant's move
-# assignment in tests/fmu_common with Release): there, and only there, it stays a warning (in
-# build.log) rather than an error; the release build keeps every warning an error. Only the unit
-# and FMU test executables (and the FMUs they load) are built; the FMPy, binary-export and tool
-# tests are left out (a sanitized FMU needs the shared sanitizer runtimes, which plain Python
-# cannot load).
+# 1. ASan + UBSan, CMAKE_BUILD_TYPE=Release at -O1 (compiles in less than half the time of -O3,
+# measured per translation unit: test_hsu_fmu_api.cpp 25.7 s -> 11.1 s). Under the sanitizers
+# GCC 12's -Wmaybe-uninitialized reports false positives (inside <regex> with RelWithDebInfo,
+# inside std::variant's move assignment in tests/fmu_common with Release): there, and only
+# there, it stays a warning (in build.log) rather than an error; the release build keeps every
+# warning an error. Only the unit and FMU test executables (and the FMUs they load) are built;
+# the FMPy, binary-export and tool tests are left out (a sanitized FMU needs the shared
+# sanitizer runtimes, which plain Python cannot load).
 if [ "${SANITIZE:-1}" != 0 ]; then
     asan="$build-asan"
     echo "== ASan + UBSan build: $asan"
     cmake -S "$root" -B "$asan" -DCMAKE_BUILD_TYPE=Release -DHSU_SANITIZE=ON \
-        -DCMAKE_CXX_FLAGS=-Wno-error=maybe-uninitialized >/dev/null
+        -DCMAKE_CXX_FLAGS=-Wno-error=maybe-uninitialized \
+        "-DCMAKE_CXX_FLAGS_RELEASE=-O1 -DNDEBUG" "-DCMAKE_C_FLAGS_RELEASE=-O1 -DNDEBUG" >/dev/null
     targets=(hsu_core_tests vehicle_core_tests fmu_common_unit_tests fmu_common_api_tests
              hsu_fmu_tests fmu_hull_tests)
     if cmake --build "$asan" --parallel "$jobs" --target "${targets[@]}" >"$asan/build.log" 2>&1
