@@ -83,7 +83,7 @@ class HsuFmuModel final : public fmu::Model {
     // fmi2Reset keeps the tables read from resources/ and the built model: configure() rebuilds
     // the model only if the parameters differ from the ones it was built with, as after creation.
     bool resetKeepingResources() override {
-        lastWheel_.reset();
+        lastOutput_.reset();
         return true;
     }
 
@@ -123,7 +123,7 @@ class HsuFmuModel final : public fmu::Model {
             tables.valveCharacteristic = valveCharacteristic(characteristic, p.oilDensity);
 
         try {
-            lastWheel_.reset();
+            lastOutput_.reset();
             model_.emplace(p, options, std::move(tables));
         } catch (const hsu::ParameterError& e) {
             throw fmu::Error("parameter '" + e.field() + "' refused: " + e.what());
@@ -179,7 +179,7 @@ class HsuFmuModel final : public fmu::Model {
     }
 
     void outputs(fmu::Values& v, double t, std::span<const double> x) override {
-        const hsu::HsuOutputs o = evaluateForOutput(v, t, x[0]);
+        const hsu::HsuOutputs& o = evaluateForOutput(v, t, x[0]);
         v.setReal(kWheelForce, o.wheelForce);
         v.setReal(kStrutForce, o.strutForce);
         v.setReal(kPistonStroke, o.stroke);
@@ -209,7 +209,7 @@ class HsuFmuModel final : public fmu::Model {
             throw fmu::Error("no output derivative for value reference " + std::to_string(vr));
         const double M = x[0];
         if (!rigMode_) {
-            const hsu::HsuOutputs o = evaluateForOutput(v, t, M);
+            const hsu::HsuOutputs& o = evaluateForOutput(v, t, M);
             return model_->wheelForceRate(o, M, driveSlope(v, t, kWheelTravel, kWheelTravelRate));
         }
         const double mdot = evaluate(v, t, M, false).massFlow;
@@ -257,17 +257,16 @@ class HsuFmuModel final : public fmu::Model {
         }
     }
 
-    // An evaluation for outputs: in wheel mode the last one is kept, keyed by everything the
-    // core reads (delta, d delta/dt, M), since the importer's fmi2GetReal and
+    // An evaluation for outputs: the last one is kept, keyed by everything the core reads (the
+    // driven position, its rate input, M), since the importer's fmi2GetReal and
     // fmi2GetRealOutputDerivatives after a step ask for the same point.
-    hsu::HsuOutputs evaluateForOutput(const fmu::Values& v, double t, double M) {
-        if (rigMode_)
-            return evaluate(v, t, M, /*recoverable=*/false);
-        const std::array<double, 3> key = {drive(v, t, kWheelTravel, kWheelTravelRate),
-                                           inputAt(v, t, kWheelTravelRate), M};
-        if (!lastWheel_ || lastWheel_->first != key)
-            lastWheel_.emplace(key, evaluate(v, t, M, /*recoverable=*/false));
-        return lastWheel_->second;
+    const hsu::HsuOutputs& evaluateForOutput(const fmu::Values& v, double t, double M) {
+        const ValueReference position = rigMode_ ? kStroke : kWheelTravel;
+        const ValueReference rate = rigMode_ ? kStrokeRate : kWheelTravelRate;
+        const std::array<double, 3> key = {drive(v, t, position, rate), inputAt(v, t, rate), M};
+        if (!lastOutput_ || lastOutput_->first != key)
+            lastOutput_.emplace(key, evaluate(v, t, M, /*recoverable=*/false));
+        return lastOutput_->second;
     }
 
     void loadShippedTables() {
@@ -339,7 +338,7 @@ class HsuFmuModel final : public fmu::Model {
     fmu::ModelEnvironment env_;
     hsu::HsuTables shipped_;
     std::optional<hsu::HsuModel> model_;
-    std::optional<std::pair<std::array<double, 3>, hsu::HsuOutputs>> lastWheel_;
+    std::optional<std::pair<std::array<double, 3>, hsu::HsuOutputs>> lastOutput_;
     bool rigMode_ = false;
     bool useTables_ = true;
     std::string characteristic_;

@@ -219,7 +219,7 @@ HsuOutputs HsuModel::evaluateWheel(double delta, double deltaRate, double M) con
     o.wheelTravel = delta;
     o.wheelTravelRate = deltaRate;
     o.leverRatio = a.leverRatio;
-    o.stopForce = stopForce(delta, params_);
+    o.stopForce = stopForce(delta, deltaMax_, params_);
     o.wheelForce = o.strutForce * a.leverRatio + o.stopForce;
     return o;
 }
@@ -242,7 +242,7 @@ double HsuModel::wheelForceRate(const HsuOutputs& o, double M, double deltaRate)
                                       : chamber1PressureEosPerMass(o.stroke, p) * o.massFlow +
                                             chamber1PressureEosPerStroke(o.stroke, M, p) * dxdt;
     return ap1_ * (o.leverRatio * dp1dt + o.p1 * drdDelta * deltaRate) +
-           stopForcePerTravel(delta, p) * deltaRate;
+           stopForcePerTravel(delta, deltaMax_, p) * deltaRate;
 }
 
 double HsuModel::massFlow(double x, double M) const {

@@ -203,16 +203,21 @@ double valveMassFlowPerPressure(double dp, const HsuParameters& p) {
 double strutForce(double p1, const HsuParameters& p) {
     return p1 * pistonArea(p);
 }
-double stopForce(double delta, const HsuParameters& p) {
-    const double dmax = maxWheelTravel(p);
+double stopForce(double delta, double dmax, const HsuParameters& p) {
     if (delta > dmax)
         return p.stopStiffness * (delta - dmax);
     if (delta < 0.0)
         return p.stopStiffness * delta;
     return 0.0;
 }
+double stopForcePerTravel(double delta, double dmax, const HsuParameters& p) {
+    return (delta > dmax || delta < 0.0) ? p.stopStiffness : 0.0;
+}
+double stopForce(double delta, const HsuParameters& p) {
+    return stopForce(delta, maxWheelTravel(p), p);
+}
 double stopForcePerTravel(double delta, const HsuParameters& p) {
-    return (delta > maxWheelTravel(p) || delta < 0.0) ? p.stopStiffness : 0.0;
+    return stopForcePerTravel(delta, maxWheelTravel(p), p);
 }
 
 // ---- kinematics -----------------------------------------------------------------------------

@@ -88,6 +88,9 @@ double strutForce(double p1_Pa, const HsuParameters& p);
 double stopForce(double wheelTravel_m, const HsuParameters& p);
 /// d(stopForce)/d(delta), N/m.
 double stopForcePerTravel(double wheelTravel_m, const HsuParameters& p);
+/// The same two with delta_max = maxWheelTravel(p) given (a model evaluating them often keeps it).
+double stopForce(double wheelTravel_m, double maxWheelTravel_m, const HsuParameters& p);
+double stopForcePerTravel(double wheelTravel_m, double maxWheelTravel_m, const HsuParameters& p);
 
 // ---- trailing-arm kinematics (Eqs. 20-27) ---------------------------------------------------
 /// delta(theta) = Rw [sin alpha_r - sin(alpha_r - theta)], m.
