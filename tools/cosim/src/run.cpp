@@ -1,8 +1,10 @@
 #include "cosim/run.hpp"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include <fmt/format.h>
@@ -195,6 +197,10 @@ class MetricsCollector {
                     break;
                 }
             }
+            // both Boolean (the HSU's cavitating and beyondStop): one fmi2GetBoolean per step
+            if (u.cavitating && u.stop && u.stop->type == VarType::Boolean) {
+                u.booleanPair = {u.cavitating->valueReference, u.stop->valueReference};
+            }
             units_.push_back(u);
         }
     }
@@ -212,11 +218,18 @@ class MetricsCollector {
             }
         }
         for (auto& u : units_) {
+            std::array<int, 2> pair{};
+            if (u.booleanPair) {
+                u.instance->getBoolean(*u.booleanPair, pair);
+            }
             if (u.cavitating) {
-                cavitating_ += u.instance->getAsDouble(*u.cavitating) != 0.0 ? 1 : 0;
+                const bool cav =
+                    u.booleanPair ? pair[0] != 0 : u.instance->getAsDouble(*u.cavitating) != 0.0;
+                cavitating_ += cav ? 1 : 0;
             }
             if (u.stop) {
-                const bool in = u.instance->getAsDouble(*u.stop) != 0.0;
+                const bool in =
+                    u.booleanPair ? pair[1] != 0 : u.instance->getAsDouble(*u.stop) != 0.0;
                 stopContacts_ += (in && !u.wasInStop) ? 1 : 0;
                 u.wasInStop = in;
             }
@@ -248,6 +261,7 @@ class MetricsCollector {
         const ScalarVariable* cavitating;
         const ScalarVariable* stop;
         bool wasInStop;
+        std::optional<std::array<fmi2ValueReference, 2>> booleanPair{};
     };
     Instance* hull_ = nullptr;
     std::optional<fmi2ValueReference> accel_;
