@@ -265,57 +265,78 @@ class Bench {
         std::printf("\n");
     }
 
-    // share of wall time outside fmi2DoStep / fmi2SetReal / fmi2GetReal
-    void masterOverhead() {
-        std::printf("== master overhead (instrumented fmi2* calls, 1 thread) ==\n");
-        cosim::FmuCache cache;
-        bench::CallStats stats;
-        for (const auto& c : structure_.components) {
-            const auto fmu = cache.get(c.resolvedSource);
-            if (std::find(instrumented_.begin(), instrumented_.end(), fmu.get()) ==
-                instrumented_.end()) {
-                bench::instrument(*fmu, stats);
-                instrumented_.push_back(fmu.get());
-            }
-        }
-        double wall = 1e300;
+    // share of wall time outside fmi2DoStep / fmi2SetReal / fmi2GetReal. Two instrumented
+    // runs, each with its own FMU cache: every fmi2 kind timed (the breakdown), then only those
+    // three (the target's figure: the calls counted as outside then run without a wrapper, whose
+    // own cost would otherwise land outside too).
+    struct Instrumented {
+        double wall_s = 1e300;
         std::array<double, bench::kCallKinds> inside{};
         std::array<std::int64_t, bench::kCallKinds> calls{};
+    };
+    Instrumented instrumentedRun(bench::Scope scope) {
+        cosim::FmuCache cache;
+        auto& stats = scope == bench::Scope::all ? statsAll_ : statsCore_;
+        std::vector<const cosim::Fmu*> done;  // the six HSUs share one loaded FMU
+        for (const auto& c : structure_.components) {
+            const auto fmu = cache.get(c.resolvedSource);
+            if (std::find(done.begin(), done.end(), fmu.get()) == done.end()) {
+                bench::instrument(*fmu, stats, scope);
+                done.push_back(fmu.get());
+            }
+        }
+        Instrumented best;
         for (int r = 0; r < o_.repeat; ++r) {
             stats.reset();
             const auto m =
                 cosimRun(cache, 1e-3, o_.duration_s, o_.orifice_mm, o_.groundVelocity_m_s);
-            if (m.wall_s < wall) {
-                wall = m.wall_s;
+            if (m.wall_s < best.wall_s) {
+                best.wall_s = m.wall_s;
                 for (std::size_t k = 0; k < bench::kCallKinds; ++k) {
-                    inside[k] = stats.seconds(static_cast<bench::Call>(k));
-                    calls[k] = stats.count(static_cast<bench::Call>(k));
+                    best.inside[k] = stats.seconds(static_cast<bench::Call>(k));
+                    best.calls[k] = stats.count(static_cast<bench::Call>(k));
                 }
             }
         }
+        return best;
+    }
+
+    void masterOverhead() {
+        std::printf("== master overhead (instrumented fmi2* calls, 1 thread) ==\n");
+        const Instrumented a = instrumentedRun(bench::Scope::all);
         double all = 0.0;
         std::int64_t allCalls = 0;
         for (std::size_t k = 0; k < bench::kCallKinds; ++k) {
             std::printf("  %-30s %9lld calls %8.3f s  %5.1f %%\n",
                         std::string(bench::callName(static_cast<bench::Call>(k))).c_str(),
-                        static_cast<long long>(calls[k]), inside[k], 100 * inside[k] / wall);
-            all += inside[k];
-            allCalls += calls[k];
+                        static_cast<long long>(a.calls[k]), a.inside[k],
+                        100 * a.inside[k] / a.wall_s);
+            all += a.inside[k];
+            allCalls += a.calls[k];
         }
-        const double core = inside[0] + inside[1] + inside[2];
         const double clock = bench::clockPairCost_s();
-        const double outsideCore = 1.0 - core / wall;
-        const double outsideAll = 1.0 - all / wall;
         std::printf(
-            "  wall %.3f s; outside DoStep/SetReal/GetReal %.2f %%, outside every fmi2 "
-            "call %.2f %% (timing itself: %.0f ns per call, %.2f %% of wall)\n\n",
-            wall, 100 * outsideCore, 100 * outsideAll, 1e9 * clock,
-            100 * clock * static_cast<double>(allCalls) / wall);
-        rows_.push_back({"master overhead (outside DoStep/SetReal/GetReal)",
-                         fmt::format("{:.2f} %", 100 * outsideCore),
-                         fmt::format("{:.3f} s of {:.3f} s; outside every fmi2 call {:.2f} %",
-                                     wall * outsideCore, wall, 100 * outsideAll),
-                         "< 5 %", outsideCore < 0.05});
+            "  every kind timed: wall %.3f s; outside DoStep/SetReal/GetReal %.2f %%, outside "
+            "every "
+            "fmi2 call %.2f %% (timing itself: %.0f ns per call, %.2f %% of wall)\n",
+            a.wall_s, 100 * (1.0 - (a.inside[0] + a.inside[1] + a.inside[2]) / a.wall_s),
+            100 * (1.0 - all / a.wall_s), 1e9 * clock,
+            100 * clock * static_cast<double>(allCalls) / a.wall_s);
+        const Instrumented c = instrumentedRun(bench::Scope::doStepSetGetReal);
+        const double core = c.inside[0] + c.inside[1] + c.inside[2];
+        const std::int64_t coreCalls = c.calls[0] + c.calls[1] + c.calls[2];
+        const double outsideCore = 1.0 - core / c.wall_s;
+        std::printf(
+            "  only DoStep/SetReal/GetReal timed: wall %.3f s; outside them %.2f %% (timing itself "
+            "%.2f %% of wall)\n\n",
+            c.wall_s, 100 * outsideCore, 100 * clock * static_cast<double>(coreCalls) / c.wall_s);
+        rows_.push_back(
+            {"master overhead (outside DoStep/SetReal/GetReal)",
+             fmt::format("{:.2f} %", 100 * outsideCore),
+             fmt::format("{:.3f} s of {:.3f} s; outside every fmi2 call {:.2f} % "
+                         "(all kinds timed)",
+                         c.wall_s * outsideCore, c.wall_s, 100 * (1.0 - all / a.wall_s)),
+             "< 5 %", outsideCore < 0.05});
     }
 
     std::vector<std::vector<cosim::Assignment>> points(std::size_t n, double duration_s) {
@@ -624,7 +645,7 @@ class Bench {
     cosim::SystemStructure structure_;
     std::shared_ptr<cosim::LogSink> sink_;
     std::vector<Row> rows_;
-    std::vector<const cosim::Fmu*> instrumented_;
+    bench::CallStats statsAll_, statsCore_;  // the wrappers keep pointers: live as long as the FMUs
     double reference_ = 0.0;
 };
 

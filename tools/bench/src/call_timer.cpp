@@ -38,15 +38,15 @@ double ticksPerSecond() {
     return rate;
 }
 
-class Scope {
+class Timed {
   public:
-    Scope(CallStats* stats, Call c) : stats_(stats), call_(c), start_(ticks()) {}
-    ~Scope() {
+    Timed(CallStats* stats, Call c) : stats_(stats), call_(c), start_(ticks()) {}
+    ~Timed() {
         stats_->ticks[CallStats::idx(call_)].fetch_add(ticks() - start_, std::memory_order_relaxed);
         stats_->calls[CallStats::idx(call_)].fetch_add(1, std::memory_order_relaxed);
     }
-    Scope(const Scope&) = delete;
-    Scope& operator=(const Scope&) = delete;
+    Timed(const Timed&) = delete;
+    Timed& operator=(const Timed&) = delete;
 
   private:
     CallStats* stats_;
@@ -60,46 +60,48 @@ struct Hooks {
     static inline CallStats* stats = nullptr;
 
     static fmi2Status doStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolean b) {
-        Scope s(stats, Call::doStep);
+        Timed s(stats, Call::doStep);
         return original.doStep(c, t, h, b);
     }
     static fmi2Status setReal(fmi2Component c, const fmi2ValueReference vr[], size_t n,
                               const fmi2Real v[]) {
-        Scope s(stats, Call::setReal);
+        Timed s(stats, Call::setReal);
         return original.setReal(c, vr, n, v);
     }
     static fmi2Status getReal(fmi2Component c, const fmi2ValueReference vr[], size_t n,
                               fmi2Real v[]) {
-        Scope s(stats, Call::getReal);
+        Timed s(stats, Call::getReal);
         return original.getReal(c, vr, n, v);
     }
     static fmi2Status setInputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t n,
                                           const fmi2Integer o[], const fmi2Real v[]) {
-        Scope s(stats, Call::setRealInputDerivatives);
+        Timed s(stats, Call::setRealInputDerivatives);
         return original.setRealInputDerivatives(c, vr, n, o, v);
     }
     static fmi2Status getOutputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t n,
                                            const fmi2Integer o[], fmi2Real v[]) {
-        Scope s(stats, Call::getRealOutputDerivatives);
+        Timed s(stats, Call::getRealOutputDerivatives);
         return original.getRealOutputDerivatives(c, vr, n, o, v);
     }
     static fmi2Status getInteger(fmi2Component c, const fmi2ValueReference vr[], size_t n,
                                  fmi2Integer v[]) {
-        Scope s(stats, Call::other);
+        Timed s(stats, Call::other);
         return original.getInteger(c, vr, n, v);
     }
     static fmi2Status getBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t n,
                                  fmi2Boolean v[]) {
-        Scope s(stats, Call::other);
+        Timed s(stats, Call::other);
         return original.getBoolean(c, vr, n, v);
     }
 
-    static void install(cosim::Fmi2Api& api, CallStats& s) {
+    static void install(cosim::Fmi2Api& api, CallStats& s, Scope scope) {
         original = api;
         stats = &s;
         api.doStep = &doStep;
         api.setReal = &setReal;
         api.getReal = &getReal;
+        if (scope == Scope::doStepSetGetReal)
+            return;
         api.setRealInputDerivatives = &setInputDerivatives;
         api.getRealOutputDerivatives = &getOutputDerivatives;
         api.getInteger = &getInteger;
@@ -141,22 +143,22 @@ double CallStats::seconds(Call c) const {
     return static_cast<double>(ticks[idx(c)].load()) / ticksPerSecond();
 }
 
-void instrument(const cosim::Fmu& fmu, CallStats& stats) {
+void instrument(const cosim::Fmu& fmu, CallStats& stats, Scope scope) {
     // The Fmu object itself is not const (Fmu::load creates it); only the cache hands it out
     // as const. Its api table is read at every call, so swapping the pointers times them all.
     auto& api = const_cast<cosim::Fmi2Api&>(fmu.api());
     switch (nextSlot++) {
         case 0:
-            Hooks<0>::install(api, stats);
+            Hooks<0>::install(api, stats, scope);
             break;
         case 1:
-            Hooks<1>::install(api, stats);
+            Hooks<1>::install(api, stats, scope);
             break;
         case 2:
-            Hooks<2>::install(api, stats);
+            Hooks<2>::install(api, stats, scope);
             break;
         case 3:
-            Hooks<3>::install(api, stats);
+            Hooks<3>::install(api, stats, scope);
             break;
         default:
             throw std::runtime_error("bench::instrument: more than 4 FMUs");

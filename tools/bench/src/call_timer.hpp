@@ -36,9 +36,13 @@ struct CallStats {
     static constexpr std::size_t idx(Call c) { return static_cast<std::size_t>(c); }
 };
 
+/// Which fmi2* functions get timing wrappers: every kind of Call, or only fmi2DoStep,
+/// fmi2SetReal and fmi2GetReal (so that the calls counted as outside them run unwrapped).
+enum class Scope { all, doStepSetGetReal };
+
 /// Replaces the timed fmi2* pointers of `fmu` (loaded, not yet instantiated or in use) with
 /// wrappers adding to `stats`. Throws std::runtime_error after kSlots FMUs.
-void instrument(const cosim::Fmu& fmu, CallStats& stats);
+void instrument(const cosim::Fmu& fmu, CallStats& stats, Scope scope = Scope::all);
 inline constexpr int kSlots = 4;
 
 /// Cost of one pair of the wrappers' clock reads, s (to judge the instrumentation's own share).
