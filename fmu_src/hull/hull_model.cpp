@@ -271,33 +271,15 @@ class HullFmuModel final : public fmu::Model {
     // Exact first derivatives of the kinematic outputs (flagged providesOutputDerivative).
     double outputDerivative(const fmu::Values& v, double t, std::span<const double> x,
                             fmu::ValueReference ref) override {
+        return derivativeOf(evaluateCached(v, t, x), ref);
+    }
+    // The importer asks for up to 24 of them in one call: one cache look-up for all.
+    void outputDerivatives(const fmu::Values& v, double t, std::span<const double> x,
+                           std::span<const fmu::ValueReference> refs,
+                           std::span<double> out) override {
         const Evaluation& e = evaluateCached(v, t, x);
-        const auto& d = e.hull.derivative;
-        const auto& l = hull_->parameters().stationPosition;
-        for (std::size_t i = 0; i < kStations; ++i) {
-            if (ref == vr::wheelTravel + i) {
-                return e.travel.rate[i];
-            }
-            if (ref == vr::wheelTravelRate + i) {  // d²δ_i/dt² = z̈_ui − (z̈_s + l_i·θ̈)
-                return d.wheelRate[i] - (d.heaveRate + l[i] * d.pitchRate);
-            }
-            if (ref == vr::wheelPosition + i) {
-                return e.state.wheelRate[i];
-            }
-        }
-        switch (ref) {
-            case vr::heave:
-                return e.state.heaveRate;
-            case vr::pitch:
-                return e.state.pitchRate;
-            case vr::heaveRate:
-                return d.heaveRate;
-            case vr::pitchRate:
-                return d.pitchRate;
-            default:
-                throw fmu::Error("hull: no analytic derivative for value reference " +
-                                 std::to_string(ref));
-        }
+        for (std::size_t k = 0; k < refs.size(); ++k)
+            out[k] = derivativeOf(e, refs[k]);
     }
 
     void stepCompleted(fmu::Values& v, double t, std::span<double> x) override {
@@ -356,6 +338,36 @@ class HullFmuModel final : public fmu::Model {
         vehicle::HullResponse hull;
         double weighted = 0.0;  // a_w, m/s²
     };
+
+    // d/dt of one output from an evaluation (the outputs flagged providesOutputDerivative)
+    double derivativeOf(const Evaluation& e, fmu::ValueReference ref) const {
+        const auto& d = e.hull.derivative;
+        const auto& l = hull_->parameters().stationPosition;
+        for (std::size_t i = 0; i < kStations; ++i) {
+            if (ref == vr::wheelTravel + i) {
+                return e.travel.rate[i];
+            }
+            if (ref == vr::wheelTravelRate + i) {  // d²δ_i/dt² = z̈_ui − (z̈_s + l_i·θ̈)
+                return d.wheelRate[i] - (d.heaveRate + l[i] * d.pitchRate);
+            }
+            if (ref == vr::wheelPosition + i) {
+                return e.state.wheelRate[i];
+            }
+        }
+        switch (ref) {
+            case vr::heave:
+                return e.state.heaveRate;
+            case vr::pitch:
+                return e.state.pitchRate;
+            case vr::heaveRate:
+                return d.heaveRate;
+            case vr::pitchRate:
+                return d.pitchRate;
+            default:
+                throw fmu::Error("hull: no analytic derivative for value reference " +
+                                 std::to_string(ref));
+        }
+    }
 
     bool sweepActive() const {
         return hull_->parameters().terrainMode == vehicle::TerrainMode::sweptSine;

@@ -122,11 +122,10 @@ double HsuModel::pressure2(double M, double* perMass) const {
 
 double HsuModel::valveFlowAreaSelected(double absDeltaP, double* perPressure) const {
     if (options_.valve == Relation::table) {
-        const LookupTable& rv = *tables_.valveResistance;
-        const double r = rv(absDeltaP);
+        const auto [r, drdp] = tables_.valveResistance->valueAndSlope(absDeltaP);
         const double ca = 1.0 / std::sqrt(2.0 * params_.oilDensity * r);  // Rv = 1/(2 rho0 CA^2)
         if (perPressure)
-            *perPressure = -0.5 * ca / r * rv.derivative(absDeltaP);
+            *perPressure = -0.5 * ca / r * drdp;
         return ca;
     }
     if (perPressure)
@@ -142,16 +141,18 @@ HsuOutputs HsuModel::evaluate(double x, double u, double M) const {
     const double p1Eos = chamber1PressureEos(x, M, p);  // Eq. 6
     o.p1 = applyCavitationFloor(p1Eos, p);
     o.cavitating = p1Eos < p.cavitationPressure;
-    double dp2dM = 0.0;
-    o.floatingPistonPosition = floatingPistonPosition(M);
+    double dydM = 0.0;  // m/kg
+    if (options_.floatingPiston == Relation::table) {
+        const auto [y, slope] = tables_.floatingPiston->valueAndSlope(M);
+        o.floatingPistonPosition = y;
+        dydM = slope;
+    } else {
+        o.floatingPistonPosition = floatingPistonPositionExact(chamber2Mass(M, p), p);
+        dydM = 1.0 / chamber2MassPerY(o.floatingPistonPosition, p);
+    }
     o.p2 = floatingPistonPressure(o.floatingPistonPosition, p);  // Eqs. 11-13
     o.p3 = o.p2;
-    {
-        const double dydM = options_.floatingPiston == Relation::table
-                                ? tables_.floatingPiston->derivative(M)
-                                : 1.0 / chamber2MassPerY(o.floatingPistonPosition, p);
-        dp2dM = floatingPistonPressurePerY(o.floatingPistonPosition, p) * dydM;
-    }
+    const double dp2dM = floatingPistonPressurePerY(o.floatingPistonPosition, p) * dydM;
     o.deltaP = o.p1 - o.p2;
     const double absDp = std::abs(o.deltaP);
     double dmdotddp = 0.0;
@@ -186,13 +187,21 @@ ArmState HsuModel::arm(double delta) const {
     a.beyondStop = delta < 0.0 || delta > deltaMax_;
     const double dc = std::clamp(delta, 0.0, deltaMax_);
     if (options_.kinematics == Relation::table) {
-        a.stroke = (*tables_.stroke)(dc);
-        a.leverRatio = (*tables_.leverRatio)(dc);
+        const auto x = tables_.stroke->valueAndSlope(dc);
+        const auto r = tables_.leverRatio->valueAndSlope(dc);
+        a.stroke = x.value;
+        a.leverRatio = r.value;
+        a.strokePerTravel = x.slope;
+        a.leverRatioPerTravel = r.slope;
     } else {
         const double theta = rotationAtWheelTravel(dc, params_);
         a.stroke = strokeAtRotation(theta, params_);
         a.leverRatio = leverRatioAtRotation(theta, params_);
+        a.strokePerTravel = a.leverRatio;  // Eq. 22
+        a.leverRatioPerTravel = leverRatioSlopeAtRotation(theta, params_);
     }
+    if (a.beyondStop)
+        a.strokePerTravel = a.leverRatioPerTravel = 0.0;  // x and r held beyond the stops
     a.stroke = std::clamp(a.stroke, 0.0, xMax_);
     return a;
 }
@@ -219,6 +228,8 @@ HsuOutputs HsuModel::evaluateWheel(double delta, double deltaRate, double M) con
     o.wheelTravel = delta;
     o.wheelTravelRate = deltaRate;
     o.leverRatio = a.leverRatio;
+    o.strokePerTravel = a.strokePerTravel;
+    o.leverRatioPerTravel = a.leverRatioPerTravel;
     o.stopForce = stopForce(delta, deltaMax_, params_);
     o.wheelForce = o.strutForce * a.leverRatio + o.stopForce;
     return o;
@@ -227,17 +238,8 @@ HsuOutputs HsuModel::evaluateWheel(double delta, double deltaRate, double M) con
 double HsuModel::wheelForceRate(const HsuOutputs& o, double M, double deltaRate) const {
     const HsuParameters& p = params_;
     const double delta = o.wheelTravel;
-    double dxdDelta = 0.0, drdDelta = 0.0;  // m/m, 1/m: 0 beyond the stops (x, r held)
-    if (delta >= 0.0 && delta <= deltaMax_) {
-        if (options_.kinematics == Relation::table) {
-            dxdDelta = tables_.stroke->derivative(delta);
-            drdDelta = tables_.leverRatio->derivative(delta);
-        } else {
-            dxdDelta = o.leverRatio;  // Eq. 22
-            drdDelta = leverRatioSlopeAtRotation(rotationAtWheelTravel(delta, p), p);
-        }
-    }
-    const double dxdt = dxdDelta * deltaRate;  // m/s
+    const double drdDelta = o.leverRatioPerTravel;      // 1/m (0 beyond the stops)
+    const double dxdt = o.strokePerTravel * deltaRate;  // m/s
     const double dp1dt = o.cavitating ? 0.0
                                       : chamber1PressureEosPerMass(o.stroke, p) * o.massFlow +
                                             chamber1PressureEosPerStroke(o.stroke, M, p) * dxdt;

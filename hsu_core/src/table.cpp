@@ -93,8 +93,7 @@ std::size_t LookupTable::interval(double x) const {
     return std::min(k == 0 ? 0 : k - 1, x_.size() - 2);
 }
 
-double LookupTable::evaluate(double x) const {
-    const std::size_t k = interval(x);
+double LookupTable::valueIn(std::size_t k, double x) const {
     const double h = x_[k + 1] - x_[k];
     const double t = (x - x_[k]) / h;
     const double t2 = t * t, t3 = t2 * t;
@@ -102,13 +101,25 @@ double LookupTable::evaluate(double x) const {
            (-2 * t3 + 3 * t2) * y_[k + 1] + (t3 - t2) * h * slope_[k + 1];
 }
 
-double LookupTable::derivative(double x) const {
-    const std::size_t k = interval(x);
+double LookupTable::slopeIn(std::size_t k, double x) const {
     const double h = x_[k + 1] - x_[k];
     const double t = (x - x_[k]) / h;
     const double t2 = t * t;
     return (6 * t2 - 6 * t) / h * y_[k] + (3 * t2 - 4 * t + 1) * slope_[k] +
            (-6 * t2 + 6 * t) / h * y_[k + 1] + (3 * t2 - 2 * t) * slope_[k + 1];
+}
+
+double LookupTable::evaluate(double x) const {
+    return valueIn(interval(x), x);
+}
+
+double LookupTable::derivative(double x) const {
+    return slopeIn(interval(x), x);
+}
+
+LookupTable::ValueAndSlope LookupTable::valueAndSlope(double x) const {
+    const std::size_t k = interval(x);
+    return {valueIn(k, x), slopeIn(k, x)};
 }
 
 LookupTable LookupTable::inverse(std::string name) const {

@@ -45,6 +45,21 @@ TEST(HsuCoreTable, SmoothFunctionConvergesAndIsC1) {
     EXPECT_NEAR(t.derivative(knot - 1e-12), t.derivative(knot + 1e-12), 1e-6);
 }
 
+TEST(HsuCoreTable, ValueAndSlopeIsEvaluateAndDerivative) {
+    std::vector<double> x, y;
+    for (int k = 0; k <= 40; ++k) {
+        x.push_back(0.05 * k * k);
+        y.push_back(std::sin(x.back()));
+    }
+    const hsu::LookupTable t("sin", x, y);
+    for (double q : {0.0, 0.013, 0.05, 1.7, 33.3, 80.0}) {
+        const auto vs = t.valueAndSlope(q);
+        EXPECT_EQ(vs.value, t(q)) << q;
+        EXPECT_EQ(vs.slope, t.derivative(q)) << q;
+    }
+    EXPECT_THROW(t.valueAndSlope(80.5), hsu::TableRangeError);
+}
+
 TEST(HsuCoreTable, MonotoneDataGiveMonotoneInterpolant) {
     // A step: a plain cubic spline would overshoot here.
     const hsu::LookupTable t("step", {0, 1, 2, 3, 4, 5}, {0, 0, 0, 1, 1, 1});

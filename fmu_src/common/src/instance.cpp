@@ -599,16 +599,25 @@ fmi2Status Instance::getRealOutputDerivatives(const fmi2ValueReference vr[], std
         for (std::size_t k = 0; k < nvr; ++k)
             difference_[k] = (plus_[k] - minus_[k]) / (2.0 * h);
     }
+    analyticVrs_.clear();
+    analyticAt_.clear();
     for (std::size_t k = 0; k < nvr; ++k) {
         const Variable& v = *values_.find(vr[k]);
         if (v.providesOutputDerivative) {
-            values_.setEvaluationTime(time_);
-            value[k] = model_->outputDerivative(values_, time_, x_, v.vr);
+            analyticVrs_.push_back(v.vr);
+            analyticAt_.push_back(k);
         } else if (v.variability != Variability::Continuous) {
             value[k] = 0.0;
         } else {
             value[k] = difference_[k];
         }
+    }
+    if (!analyticVrs_.empty()) {
+        analyticValues_.resize(analyticVrs_.size());
+        values_.setEvaluationTime(time_);
+        model_->outputDerivatives(values_, time_, x_, analyticVrs_, analyticValues_);
+        for (std::size_t j = 0; j < analyticAt_.size(); ++j)
+            value[analyticAt_[j]] = analyticValues_[j];
     }
     return fmi2OK;
 }

@@ -47,16 +47,18 @@ struct HsuTables {
 
 /// Everything one evaluation gives (the interfaces.md HSU outputs, and a few more).
 struct HsuOutputs {
-    double wheelTravel = 0.0;      ///< delta as given, m (rig mode: delta(x))
-    double wheelTravelRate = 0.0;  ///< d delta/dt as given, m/s (rig mode: u / r)
-    double stroke = 0.0;           ///< x, m (clipped to [0, x_max] in wheel mode)
-    double strokeRate = 0.0;       ///< u, m/s (0 while the wheel is beyond a stop)
-    double leverRatio = 0.0;       ///< r = dx/ddelta
-    double p1 = 0.0;               ///< Pa, after the cavitation floor
-    double p2 = 0.0;               ///< Pa
-    double p3 = 0.0;               ///< Pa (= p2)
-    double deltaP = 0.0;           ///< p1 - p2, Pa
-    double massFlow = 0.0;         ///< dM/dt, kg/s, 1 -> 2 positive
+    double wheelTravel = 0.0;          ///< delta as given, m (rig mode: delta(x))
+    double wheelTravelRate = 0.0;      ///< d delta/dt as given, m/s (rig mode: u / r)
+    double stroke = 0.0;               ///< x, m (clipped to [0, x_max] in wheel mode)
+    double strokeRate = 0.0;           ///< u, m/s (0 while the wheel is beyond a stop)
+    double leverRatio = 0.0;           ///< r = dx/ddelta
+    double strokePerTravel = 0.0;      ///< wheel mode: dx/ddelta of the x used (0 beyond the stops)
+    double leverRatioPerTravel = 0.0;  ///< wheel mode: dr/ddelta, 1/m (0 beyond the stops)
+    double p1 = 0.0;                   ///< Pa, after the cavitation floor
+    double p2 = 0.0;                   ///< Pa
+    double p3 = 0.0;                   ///< Pa (= p2)
+    double deltaP = 0.0;               ///< p1 - p2, Pa
+    double massFlow = 0.0;             ///< dM/dt, kg/s, 1 -> 2 positive
     double massFlowPerMass = 0.0;  ///< d(dM/dt)/dM at fixed drive, 1/s (for the implicit solver)
     double floatingPistonPosition = 0.0;  ///< y, m
     double valveLift = 0.0;               ///< h of the open valve, 0 when closed, m
@@ -69,10 +71,12 @@ struct HsuOutputs {
 
 /// Kinematic state of the arm for one wheel travel.
 struct ArmState {
-    double wheelTravel = 0.0;  ///< delta, m (as given)
-    double stroke = 0.0;       ///< x(delta clipped to [0, delta_max]), m
-    double leverRatio = 0.0;   ///< dx/ddelta at the clipped delta
-    bool beyondStop = false;   ///< delta outside [0, delta_max]
+    double wheelTravel = 0.0;          ///< delta, m (as given)
+    double stroke = 0.0;               ///< x(delta clipped to [0, delta_max]), m
+    double leverRatio = 0.0;           ///< dx/ddelta at the clipped delta
+    double strokePerTravel = 0.0;      ///< d(stroke)/ddelta of the x path used (0 beyond the stops)
+    double leverRatioPerTravel = 0.0;  ///< d(leverRatio)/ddelta, 1/m (0 beyond the stops)
+    bool beyondStop = false;           ///< delta outside [0, delta_max]
 };
 
 /// Quasi-static equilibrium (P1 = P2) of the unit.

@@ -35,6 +35,11 @@ class LookupTable {
     double operator()(double x) const { return evaluate(x); }
     double evaluate(double x) const;
     double derivative(double x) const;  ///< dy/dx of the interpolant
+    struct ValueAndSlope {
+        double value, slope;
+    };
+    /// evaluate(x) and derivative(x) from one interval search.
+    ValueAndSlope valueAndSlope(double x) const;
     /// The same table with x and y swapped (y must be strictly increasing).
     LookupTable inverse(std::string name) const;
 
@@ -48,7 +53,9 @@ class LookupTable {
     const std::string& yUnit() const noexcept { return yUnit_; }
 
   private:
-    std::size_t interval(double x) const;  // throws TableRangeError
+    std::size_t interval(double x) const;           // throws TableRangeError
+    double valueIn(std::size_t k, double x) const;  // the cubic of interval k at x
+    double slopeIn(std::size_t k, double x) const;
     std::string name_, xUnit_, yUnit_;
     std::vector<double> x_, y_, slope_;
 };

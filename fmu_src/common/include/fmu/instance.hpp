@@ -146,6 +146,9 @@ class Instance {
     std::vector<unsigned char> inputNoted_;
     // scratch of fmi2DoStep and fmi2GetRealOutputDerivatives (no allocation per call)
     std::vector<double> xBefore_, derivative_, xShifted_, plus_, minus_, difference_;
+    std::vector<ValueReference> analyticVrs_;  // fmi2GetRealOutputDerivatives: model-given ones
+    std::vector<std::size_t> analyticAt_;
+    std::vector<double> analyticValues_;
     std::vector<Values::Slot> savedSlots_;
     bool needConfigure_ = true;  // call Model::configure... (initialState) before the next use
     bool outputsValid_ = false;

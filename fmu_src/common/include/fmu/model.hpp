@@ -125,6 +125,13 @@ class Model {
                                     ValueReference) {
         return 0.0;
     }
+    // The same for all flagged outputs of one fmi2GetRealOutputDerivatives call, at one
+    // (t, x, inputs): out[k] for vrs[k]. Override to evaluate the model once for all of them.
+    virtual void outputDerivatives(const Values& values, double t, std::span<const double> x,
+                                   std::span<const ValueReference> vrs, std::span<double> out) {
+        for (std::size_t k = 0; k < vrs.size(); ++k)
+            out[k] = outputDerivative(values, t, x, vrs[k]);
+    }
 
     // Called after each completed communication step, with the state at its end (e.g. to update
     // discrete bookkeeping). Changing x here forces a solver re-init.
