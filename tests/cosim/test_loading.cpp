@@ -605,21 +605,10 @@ TEST(CosimSsd, ConnectionsAgainstCausalityAreRefused) {
     for (const auto& c : cases) {
         SCOPED_TRACE(c.file);
         writeText(box.in(c.file), ssdWith(c.connection));
-        std::FILE* out = std::tmpfile();
-        std::FILE* err = std::tmpfile();
         const std::string ssd = box.in(c.file).string();
         const std::string csv = (box.root() / "x.csv").string();
-        std::vector<std::string> args = {"hsu-cosim", "simulate", ssd, "--out", csv};
-        std::vector<char*> argv;
-        for (auto& a : args) {
-            argv.push_back(a.data());
-        }
-        EXPECT_NE(runCli(static_cast<int>(argv.size()), argv.data(), out, err), 0);
-        std::rewind(err);
-        std::string text(4096, '\0');
-        text.resize(std::fread(text.data(), 1, text.size(), err));
-        std::fclose(out);
-        std::fclose(err);
+        std::string text;
+        EXPECT_NE(cli({"simulate", ssd, "--out", csv}, nullptr, &text), 0);
         EXPECT_NE(text.find(c.file), std::string::npos) << text;
         EXPECT_NE(text.find(c.expected), std::string::npos) << text;
         EXPECT_FALSE(fs::exists(csv)) << "a refused system must write no results";
@@ -634,22 +623,12 @@ TEST(CosimCli, UnwritableSweepOutputIsRefusedBeforeAnyPoint) {
         GTEST_SKIP() << "hsu.fmu and hull.fmu not built in " << fmus;
     }
     const std::string outDir = "/dev/null/sweep";
-    std::vector<std::string> args = {
-        "hsu-cosim",         "sweep", "--fmu-dir", fmus.string(),          "--orifice-mm", "3",
-        "--ground-velocity", "0.3",   "--set",     "hull.sweepDuration=1", "--threads",    "1",
-        "--no-plot",         "--out", outDir};
-    std::vector<char*> argv;
-    for (auto& a : args) {
-        argv.push_back(a.data());
-    }
-    std::FILE* out = std::tmpfile();
-    std::FILE* err = std::tmpfile();
-    EXPECT_NE(runCli(static_cast<int>(argv.size()), argv.data(), out, err), 0);
-    std::rewind(err);
-    std::string text(8192, '\0');
-    text.resize(std::fread(text.data(), 1, text.size(), err));
-    std::fclose(out);
-    std::fclose(err);
+    std::string text;
+    EXPECT_NE(
+        cli({"sweep", "--fmu-dir", fmus.string(), "--orifice-mm", "3", "--ground-velocity", "0.3",
+             "--set", "hull.sweepDuration=1", "--threads", "1", "--no-plot", "--out", outDir},
+            nullptr, &text),
+        0);
     EXPECT_NE(text.find(outDir), std::string::npos) << text;
     EXPECT_EQ(text.find("point 1/1"), std::string::npos) << "a point ran:\n" << text;
     EXPECT_EQ(text.find("rms"), std::string::npos) << text;

@@ -1,10 +1,11 @@
 // Helpers for the master's tests: zip archives written with libzip, the test FMUs' model
-// descriptions, and sandbox folders.
+// descriptions, sandbox folders, and the command line run in process.
 #pragma once
 
 #include <unistd.h>
 #include <zip.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -16,6 +17,8 @@
 #include <string>
 #include <vector>
 
+#include "cosim/cli.hpp"
+
 namespace cosim::test {
 
 namespace fs = std::filesystem;
@@ -25,6 +28,35 @@ struct ZipEntry {
     std::string data;
     std::optional<unsigned> unixMode;  ///< e.g. 0120777 for a symbolic link
 };
+
+// Runs `hsu-cosim ARGS...` in process (cosim::runCli); its stdout and stderr into *out / *err.
+inline int cli(std::vector<std::string> args, std::string* out = nullptr,
+               std::string* err = nullptr) {
+    args.insert(args.begin(), "hsu-cosim");
+    std::vector<char*> argv;
+    for (auto& a : args) {
+        argv.push_back(a.data());
+    }
+    std::FILE* o = std::tmpfile();
+    std::FILE* e = std::tmpfile();
+    const int rc = runCli(static_cast<int>(argv.size()), argv.data(), o, e);
+    auto slurp = [](std::FILE* f) {
+        std::rewind(f);
+        std::string s;
+        char buf[4096];
+        while (std::size_t n = std::fread(buf, 1, sizeof buf, f)) {
+            s.append(buf, n);
+        }
+        std::fclose(f);
+        return s;
+    };
+    const std::string so = slurp(o), se = slurp(e);
+    if (out)
+        *out = so;
+    if (err)
+        *err = se;
+    return rc;
+}
 
 inline std::string readAll(const fs::path& p) {
     std::ifstream in(p, std::ios::binary);

@@ -156,33 +156,6 @@ TEST(CosimCli, ListsAndRanges) {
     EXPECT_THROW(parseList("1:8", "v"), Error);
 }
 
-int cli(std::vector<std::string> args, std::string* out = nullptr, std::string* err = nullptr) {
-    args.insert(args.begin(), "hsu-cosim");
-    std::vector<char*> argv;
-    for (auto& a : args) {
-        argv.push_back(a.data());
-    }
-    std::FILE* o = std::tmpfile();
-    std::FILE* e = std::tmpfile();
-    const int rc = runCli(static_cast<int>(argv.size()), argv.data(), o, e);
-    auto slurp = [](std::FILE* f) {
-        std::rewind(f);
-        std::string s;
-        char buf[4096];
-        while (std::size_t n = std::fread(buf, 1, sizeof buf, f)) {
-            s.append(buf, n);
-        }
-        std::fclose(f);
-        return s;
-    };
-    const std::string so = slurp(o), se = slurp(e);
-    if (out)
-        *out = so;
-    if (err)
-        *err = se;
-    return rc;
-}
-
 TEST_F(CosimSweep, CliSimulatesASingleFmuWithDefaultInputs) {
     const fs::path csv = box_->root() / "out dir" / "mass.csv";
     std::string out, err;

@@ -123,35 +123,18 @@ TEST_F(CosimVehicle, CliSweepWritesTableOptimaAndFigure) {
     REQUIRE_VEHICLE_FMUS(dir);
     Sandbox box("cli-sweep");
     const fs::path out = box.root() / "sweep out";
-    std::vector<std::string> args = {"hsu-cosim",
-                                     "sweep",
-                                     "--fmu-dir",
-                                     dir->string(),
-                                     "--orifice-mm",
-                                     "1,3,8",
-                                     "--ground-velocity",
-                                     "0.3",
-                                     "--set",
-                                     "hull.sweepDuration=1",
-                                     "--threads",
-                                     "2",
-                                     "--out",
+    std::vector<std::string> args = {"sweep",        "--fmu-dir", dir->string(),
+                                     "--orifice-mm", "1,3,8",     "--ground-velocity",
+                                     "0.3",          "--set",     "hull.sweepDuration=1",
+                                     "--threads",    "2",         "--out",
                                      out.string()};
     const bool python = fs::exists(COSIM_TEST_PYTHON);
     if (!python) {
         args.push_back("--no-plot");
     }
-    std::vector<char*> argv;
-    for (auto& a : args) {
-        argv.push_back(a.data());
-    }
-    std::FILE* o = std::tmpfile();
-    std::FILE* e = std::tmpfile();
     setenv("HSU_PYTHON", COSIM_TEST_PYTHON, 1);
-    const int rc = runCli(static_cast<int>(argv.size()), argv.data(), o, e);
+    const int rc = cli(args);
     unsetenv("HSU_PYTHON");
-    std::fclose(o);
-    std::fclose(e);
     ASSERT_EQ(rc, 0);
     const std::string csv = readAll(out / "sweep.csv");
     EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 4) << csv;
