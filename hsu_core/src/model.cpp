@@ -108,16 +108,18 @@ double HsuModel::floatingPistonPosition(double M) const {
     return floatingPistonPositionExact(chamber2Mass(M, params_), params_);
 }
 
+LookupTable::ValueAndSlope HsuModel::floatingPistonAndSlope(double M) const {
+    if (options_.floatingPiston == Relation::table)
+        return tables_.floatingPiston->valueAndSlope(M);
+    const double y = floatingPistonPositionExact(chamber2Mass(M, params_), params_);
+    return {y, 1.0 / chamber2MassPerY(y, params_)};
+}
+
 double HsuModel::pressure2(double M, double* perMass) const {
-    const double y = floatingPistonPosition(M);
-    const double p2 = floatingPistonPressure(y, params_);
-    if (perMass) {
-        const double dydM = options_.floatingPiston == Relation::table
-                                ? tables_.floatingPiston->derivative(M)
-                                : 1.0 / chamber2MassPerY(y, params_);
+    const auto [y, dydM] = floatingPistonAndSlope(M);
+    if (perMass)
         *perMass = floatingPistonPressurePerY(y, params_) * dydM;
-    }
-    return p2;
+    return floatingPistonPressure(y, params_);
 }
 
 double HsuModel::valveFlowAreaSelected(double absDeltaP, double* perPressure) const {
@@ -141,18 +143,11 @@ HsuOutputs HsuModel::evaluate(double x, double u, double M) const {
     const double p1Eos = chamber1PressureEos(x, M, p);  // Eq. 6
     o.p1 = applyCavitationFloor(p1Eos, p);
     o.cavitating = p1Eos < p.cavitationPressure;
-    double dydM = 0.0;  // m/kg
-    if (options_.floatingPiston == Relation::table) {
-        const auto [y, slope] = tables_.floatingPiston->valueAndSlope(M);
-        o.floatingPistonPosition = y;
-        dydM = slope;
-    } else {
-        o.floatingPistonPosition = floatingPistonPositionExact(chamber2Mass(M, p), p);
-        dydM = 1.0 / chamber2MassPerY(o.floatingPistonPosition, p);
-    }
-    o.p2 = floatingPistonPressure(o.floatingPistonPosition, p);  // Eqs. 11-13
+    const auto [y, dydM] = floatingPistonAndSlope(M);
+    o.floatingPistonPosition = y;
+    o.p2 = floatingPistonPressure(y, p);  // Eqs. 11-13
     o.p3 = o.p2;
-    const double dp2dM = floatingPistonPressurePerY(o.floatingPistonPosition, p) * dydM;
+    const double dp2dM = floatingPistonPressurePerY(y, p) * dydM;
     o.deltaP = o.p1 - o.p2;
     const double absDp = std::abs(o.deltaP);
     double dmdotddp = 0.0;

@@ -141,6 +141,7 @@ class HsuModel {
 
   private:
     HsuOutputs evaluate(double x, double u, double M) const;
+    LookupTable::ValueAndSlope floatingPistonAndSlope(double M) const;  // y(M), dy/dM
     double valveFlowAreaSelected(double absDeltaP, double* perPressure) const;
     StaticPoint staticPointAt(double delta, double x, double r, double drddelta) const;
 
