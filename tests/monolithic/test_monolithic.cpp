@@ -83,9 +83,73 @@ TEST(MonolithicModel, WeightedRmsConvergesWithTolerance) {
     EXPECT_NEAR(fmuTolerance, reference, 1e-3 * reference);
 }
 
+// The Jacobian run() gives CVODE (exact hull, wheel and filter entries, forward differences of
+// the units alone) against central differences of the whole right-hand side, away from rest so
+// every block is non-zero: wheels moving, masses off their static values, filter excited.
+TEST(MonolithicModel, JacobianMatchesCentralDifferencesOfTheRightHandSide) {
+    using R = monolithic::RideModel;
+    const R m = model(3.0, 0.3);
+    std::vector<double> x = m.staticState();
+    x[0] = 4e-3;   // z_s, m
+    x[1] = -2e-3;  // θ, rad
+    x[8] = 0.05;   // ż_s, m/s
+    x[9] = -0.03;  // θ̇, rad/s
+    for (std::size_t i = 0; i < 6; ++i) {
+        const double s = static_cast<double>(i) - 2.5;
+        x[2 + i] = 1e-3 * s;                 // z_ui, m
+        x[10 + i] = 0.04 * s;                // ż_ui, m/s
+        x[R::kMass0 + i] *= 1.0 + 2e-3 * s;  // M_i, kg
+    }
+    for (std::size_t k = 0; k < R::kFilterStates; ++k) {
+        x[R::kFilter0 + k] = 0.1 * static_cast<double>(k + 1);
+    }
+    const double t_s = 1.0;  // inside the counting window (rmsStartTime 0)
+    const std::vector<double> J = m.jacobianAt(t_s, x);
+    const std::size_t n = R::kStateCount;
+    std::vector<double> fd(n * n, 0.0);
+    for (std::size_t c = 0; c < n; ++c) {
+        const double h = 1e-6 * std::max(std::fabs(x[c]), 1e-3);
+        std::vector<double> up = x, down = x;
+        up[c] += h;
+        down[c] -= h;
+        const std::vector<double> fu = m.derivativesAt(t_s, up), fdn = m.derivativesAt(t_s, down);
+        for (std::size_t r = 0; r < n; ++r) {
+            fd[r * n + c] = (fu[r] - fdn[r]) / (2 * h);
+        }
+    }
+    for (std::size_t r = 0; r < n; ++r) {
+        double rowScale = 0.0;
+        for (std::size_t c = 0; c < n; ++c) {
+            rowScale = std::max(rowScale, std::fabs(fd[r * n + c]));
+        }
+        for (std::size_t c = 0; c < n; ++c) {
+            const double want = fd[r * n + c], got = J[r * n + c];
+            EXPECT_NEAR(got, want, 1e-4 * std::fabs(want) + 1e-6 * rowScale)
+                << "J(" << r << ", " << c << ")";
+        }
+    }
+}
+
+// Same results with the model's Jacobian as with CVODE's difference quotients (the Jacobian only
+// steers Newton's iteration), and no more steps.
+TEST(MonolithicModel, ModelJacobianGivesTheDifferenceQuotientResult) {
+    const monolithic::RideModel m = model(3.0, 0.3, 2.0);
+    monolithic::RunSettings own, dq;
+    own.relativeTolerance = dq.relativeTolerance = 1e-6;
+    own.absoluteTolerance = dq.absoluteTolerance = 1e-9;
+    dq.analyticJacobian = false;
+    const monolithic::RunResult a = m.run(own), b = m.run(dq);
+    EXPECT_NEAR(a.wkRms_m_s2, b.wkRms_m_s2, 1e-5 * b.wkRms_m_s2);
+    EXPECT_LE(a.steps, b.steps + b.steps / 10);
+    EXPECT_LT(a.rhsEvaluations, b.rhsEvaluations);
+}
+
 TEST(MonolithicModel, RefusesBadSettings) {
     monolithic::RunSettings s;
     s.relativeTolerance = 0.0;
+    EXPECT_THROW(model(3.0, 0.3).run(s), std::invalid_argument);
+    s = monolithic::RunSettings{};
+    s.maxOrder = 6;
     EXPECT_THROW(model(3.0, 0.3).run(s), std::invalid_argument);
     hsu::HsuParameters hp;
     hp.preOrificeDiameter = -1e-3;

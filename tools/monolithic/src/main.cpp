@@ -83,9 +83,14 @@ int main(int argc, char** argv) {
     app.add_option("--vehicle-speed", speed, "vehicle speed U, m/s (default 4)");
     app.add_option("--rtol", settings.relativeTolerance, "CVODE relative tolerance");
     app.add_option("--atol", settings.absoluteTolerance, "CVODE absolute tolerance");
+    app.add_option("--max-order", settings.maxOrder, "CVODE BDF order limit, 1..5 (default 5)");
+    bool dqJacobian = false;
+    app.add_flag("--dq-jacobian", dqJacobian,
+                 "CVODE's difference-quotient Jacobian instead of the model's own");
     app.add_flag("--exact", exact, "exact HSU relations instead of the look-up tables");
     app.add_option("--set", sets, "HSU parameter NAME=VALUE (FMU name, SI units)");
     CLI11_PARSE(app, argc, argv);
+    settings.analyticJacobian = !dqJacobian;
 
     try {
         settings.stopTime_s = stopTime;

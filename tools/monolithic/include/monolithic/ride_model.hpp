@@ -20,6 +20,8 @@
 
 #include <cstddef>
 #include <limits>
+#include <span>
+#include <vector>
 
 #include "hsu/model.hpp"
 #include "hsu/parameters.hpp"
@@ -36,6 +38,11 @@ struct RunSettings {
     double stopTime_s = std::numeric_limits<double>::quiet_NaN();
     double maxStep_s = 0.0;   ///< CVODE maximum internal step, s (0: none)
     long maxSteps = 5000000;  ///< CVODE steps allowed for the whole run
+    int maxOrder = 5;         ///< CVODE BDF order, 1..5
+    /// true: the model's own Jacobian (exact for the linear hull, wheels and Wk filter, forward
+    /// differences of the six units' evaluateWheel only); false: CVODE's difference quotients
+    /// of the whole right-hand side (32 evaluations per Jacobian).
+    bool analyticJacobian = true;
 
     /// Throws std::invalid_argument naming the field, its value and the limit.
     void validate() const;
@@ -78,6 +85,14 @@ class RideModel {
 
     /// δ_s: mean static wheel force = ms·g/6 (each HSU at its static point).
     double staticWheelTravel() const;
+
+    /// The initial state of run(): static equilibrium (kStateCount entries).
+    std::vector<double> staticState() const;
+    /// dx/dt at (t, x) (x: kStateCount entries), as CVODE sees it.
+    std::vector<double> derivativesAt(double t_s, std::span<const double> x) const;
+    /// ∂(dx/dt)/∂x at (t, x) as run() gives it to CVODE (RunSettings::analyticJacobian),
+    /// row-major kStateCount × kStateCount.
+    std::vector<double> jacobianAt(double t_s, std::span<const double> x) const;
 
     const hsu::HsuModel& hsu() const { return hsu_; }
     const vehicle::VehicleParameters& vehicleParameters() const { return vehicle_; }
