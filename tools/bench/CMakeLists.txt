@@ -13,6 +13,7 @@ target_compile_definitions(hsu-bench PRIVATE
     HSU_BENCH_FMU_DIR="${HSU_FMU_DIR}"
     HSU_BENCH_RIDE_SSD="${PROJECT_SOURCE_DIR}/tools/cosim/ride.ssd"
     HSU_BENCH_COSIM_EXE="$<TARGET_FILE:hsu-cosim>"
+    HSU_BENCH_MONOLITHIC_EXE="$<TARGET_FILE:hsu-monolithic>"
     HSU_BENCH_PYTHON="${HSU_PYTHON}"
     HSU_BENCH_CROSSCHECK_DIR="${PROJECT_SOURCE_DIR}/tests/crosscheck")
 

@@ -60,6 +60,7 @@ struct Options {
     fs::path fmuDir = HSU_BENCH_FMU_DIR;
     fs::path ssd = HSU_BENCH_RIDE_SSD;
     fs::path cosimExe = HSU_BENCH_COSIM_EXE;
+    fs::path monolithicExe = HSU_BENCH_MONOLITHIC_EXE;
     std::string python = HSU_BENCH_PYTHON;
     fs::path crosscheckDir = HSU_BENCH_CROSSCHECK_DIR;
     double duration_s = 10.0;       // simulated time of the single-point comparisons
@@ -131,6 +132,8 @@ class Bench {
 
     void run() {
         printHeader();
+        monolithicBaseline();
+        simulateVsBaseline();
         accuracyAndSpeed();
         stepTable();
         masterOverhead();
@@ -151,6 +154,154 @@ class Bench {
         std::string name, measured, absolute, target;
         bool met;
     };
+    void row(std::string name, std::string measured, std::string absolute, std::string target,
+             bool met) {
+        rows_.push_back(
+            {std::move(name), std::move(measured), std::move(absolute), std::move(target), met});
+    }
+
+    // issue 20 target 1: the fastest tools/monolithic settings whose weighted rms is within
+    // 0.1 % of the tight reference (rtol 1e-9, atol 1e-11, the model's Jacobian), in process.
+    // The difference-quotient Jacobian at the FMUs' rtol 1e-6 (the baseline of issue 7) beside
+    // it, as the "before".
+    void monolithicBaseline() {
+        std::printf("== monolithic baseline (fastest within 0.1 %% of the tight reference) ==\n");
+        const monolithic::RideModel m =
+            monolithicModel(o_.orifice_mm, o_.groundVelocity_m_s, o_.duration_s);
+        const auto ref = m.run();
+        reference_ = ref.wkRms_m_s2;
+        std::printf("tight reference (rtol 1e-9): a_w = %.6f m/s2, %ld steps, %.2f s\n",
+                    ref.wkRms_m_s2, ref.steps, ref.wall_s);
+        struct Candidate {
+            const char* label;
+            monolithic::RunSettings settings;
+            double best_s = 1e300, bestCpu_s = 1e300, value = 0.0;
+            long steps = 0;
+        };
+        std::vector<Candidate> c;
+        auto add = [&](const char* label, double rtol, bool analytic) {
+            monolithic::RunSettings s;
+            s.relativeTolerance = rtol;
+            s.absoluteTolerance = rtol * 1e-3;
+            s.analyticJacobian = analytic;
+            c.push_back({label, s});
+        };
+        add("rtol 1e-6, difference-quotient Jacobian", 1e-6, false);  // issue 7's baseline
+        add("rtol 1e-6, model Jacobian", 1e-6, true);
+        add("rtol 1e-4, model Jacobian", 1e-4, true);
+        add("rtol 1e-3, model Jacobian", 1e-3, true);
+        add("rtol 3e-3, model Jacobian", 3e-3, true);
+        add("rtol 1e-2, model Jacobian", 1e-2, true);
+        add("rtol 3e-2, model Jacobian", 3e-2, true);
+        for (int r = 0; r < o_.repeat; ++r) {
+            for (auto& k : c) {
+                const double cpu0 = processCpu_s();
+                try {
+                    const auto res = m.run(k.settings);
+                    k.bestCpu_s = std::min(k.bestCpu_s, processCpu_s() - cpu0);
+                    k.best_s = std::min(k.best_s, res.wall_s);
+                    k.value = res.wkRms_m_s2;
+                    k.steps = res.steps;
+                } catch (const std::exception& e) {
+                    std::printf("  %s: failed: %s\n", k.label, e.what());
+                }
+            }
+        }
+        const Candidate* best = nullptr;
+        for (const auto& k : c) {
+            const double err = std::fabs(k.value / reference_ - 1.0);
+            std::printf("  %-50s a_w %.6f (%.4f %% off), %ld steps, wall %.3f s, cpu %.3f s\n",
+                        k.label, k.value, 100 * err, k.steps, k.best_s, k.bestCpu_s);
+            if (err <= 1e-3 && (best == nullptr || k.best_s < best->best_s)) {
+                best = &k;
+            }
+        }
+        std::printf("\n");
+        if (best == nullptr) {
+            row("monolithic baseline within 0.1 %", "none", "", "report", false);
+            return;
+        }
+        baseline_ = best->settings;
+        const double err = std::fabs(best->value / reference_ - 1.0);
+        row("monolithic baseline: fastest within 0.1 %, wall (in process)",
+            fmt::format("{:.3f} s", best->best_s),
+            fmt::format("{}, {:.4f} % off; before ({}): {:.3f} s = {:.2f}x", best->label, 100 * err,
+                        c.front().label, c.front().best_s, c.front().best_s / best->best_s),
+            "report (<= 0.1 %)", err <= 1e-3);
+    }
+
+    // issue 20 target 1, second half: `hsu-cosim simulate` of the point as a whole process (FMU
+    // unpacking, static start, CSV output) against `hsu-monolithic` at the baseline settings,
+    // also a whole process; runs interleaved, the minimum of each, wall and CPU (user + system,
+    // wait4) time.
+    void simulateVsBaseline() {
+        std::printf("== hsu-cosim simulate vs hsu-monolithic (whole processes, %g s point) ==\n",
+                    o_.duration_s);
+        const fs::path csv = fs::temp_directory_path() / fmt::format("hsu-bench-{}.csv", getpid());
+        std::vector<std::string> cosim = {o_.cosimExe.string(),
+                                          "simulate",
+                                          o_.ssd.string(),
+                                          "--fmu-dir",
+                                          o_.fmuDir.string(),
+                                          "--stop-time",
+                                          fmt::format("{}", o_.duration_s),
+                                          "--out",
+                                          csv.string()};
+        for (const auto& a :
+             pointAssignments(o_.orifice_mm, o_.groundVelocity_m_s, o_.duration_s)) {
+            cosim.push_back("--set");
+            cosim.push_back(fmt::format("{}.{}={}", a.component, a.variable, a.value));
+        }
+        const std::vector<std::string> mono = {o_.monolithicExe.string(),
+                                               "--orifice-mm",
+                                               fmt::format("{}", o_.orifice_mm),
+                                               "--ground-velocity",
+                                               fmt::format("{}", o_.groundVelocity_m_s),
+                                               "--sweep-duration",
+                                               fmt::format("{}", o_.duration_s),
+                                               "--rtol",
+                                               fmt::format("{}", baseline_.relativeTolerance),
+                                               "--atol",
+                                               fmt::format("{}", baseline_.absoluteTolerance)};
+        auto timed = [](const std::vector<std::string>& args, double& wall, double& cpu) {
+            rusage u{};
+            const auto t0 = Clock::now();
+            const int status = spawn(args, "/dev/null", &u);
+            const double w = secondsSince(t0);
+            const double c = static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+                             1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+            if (status != 0) {
+                throw std::runtime_error(fmt::format("{} exited with {}", args[0], status));
+            }
+            wall = std::min(wall, w);
+            cpu = std::min(cpu, c);
+        };
+        double coWall = 1e300, coCpu = 1e300, moWall = 1e300, moCpu = 1e300;
+        try {
+            for (int r = 0; r < o_.repeat; ++r) {
+                timed(mono, moWall, moCpu);
+                timed(cosim, coWall, coCpu);
+            }
+        } catch (const std::exception& e) {
+            std::printf("  failed: %s\n\n", e.what());
+            row("hsu-cosim simulate / monolithic baseline (whole processes)", "failed", e.what(),
+                "<= 1.0", false);
+            return;
+        }
+        fs::remove(csv);
+        const double ratio = coWall / moWall;
+        std::printf("  hsu-monolithic (rtol %g): wall %.3f s, cpu %.3f s\n",
+                    baseline_.relativeTolerance, moWall, moCpu);
+        std::printf(
+            "  hsu-cosim simulate (1 ms):  wall %.3f s, cpu %.3f s: ratio %.2f wall, %.2f "
+            "cpu\n\n",
+            coWall, coCpu, ratio, coCpu / moCpu);
+        row("hsu-cosim simulate / monolithic baseline (whole processes)",
+            fmt::format("{:.2f}", ratio),
+            fmt::format("{:.3f} s / {:.3f} s wall; cpu {:.3f} s / {:.3f} s = {:.2f}", coWall,
+                        moWall, coCpu, moCpu, coCpu / moCpu),
+            "<= 1.0", ratio <= 1.0);
+    }
 
     void printHeader() {
         std::array<double, 3> load{};
@@ -182,10 +333,7 @@ class Bench {
         std::printf("== co-simulation vs monolithic (one point) ==\n");
         const monolithic::RideModel m =
             monolithicModel(o_.orifice_mm, o_.groundVelocity_m_s, o_.duration_s);
-        const auto ref = m.run();  // tight tolerance
-        reference_ = ref.wkRms_m_s2;
-        std::printf("monolithic reference (rtol 1e-9): a_w = %.6f m/s2, %ld steps, %.2f s\n",
-                    ref.wkRms_m_s2, ref.steps, ref.wall_s);
+        std::printf("monolithic reference (rtol 1e-9): a_w = %.6f m/s2 (above)\n", reference_);
         monolithic::RunSettings fmuTol;
         fmuTol.relativeTolerance = 1e-6;
         fmuTol.absoluteTolerance = 1e-9;
@@ -348,7 +496,16 @@ class Bench {
              fmt::format("{:.3f} s of {:.3f} s; outside every fmi2 call {:.2f} % "
                          "(all kinds timed)",
                          c.wall_s * outsideCore, c.wall_s, 100 * (1.0 - all / a.wall_s)),
-             "< 5 %", outsideCore < 0.05});
+             "report", true});
+        // issue 20 target 4: the master's own share, outside every fmi2 call of the FMUs (all
+        // kinds wrapped), less the wrappers' own cost (the measured clock-pair cost per call)
+        const double timing = clock * static_cast<double>(allCalls) / a.wall_s;
+        const double own = 1.0 - all / a.wall_s - timing;
+        row("master overhead (outside every fmi2 call, timing cost subtracted)",
+            fmt::format("{:.2f} %", 100 * own),
+            fmt::format("outside every fmi2 call {:.2f} % of {:.3f} s, of which timing {:.2f} %",
+                        100 * (1.0 - all / a.wall_s), a.wall_s, 100 * timing),
+            "< 2 %", own < 0.02);
     }
 
     std::vector<std::vector<hsuco::Assignment>> points(std::size_t n, double duration_s) {
@@ -529,6 +686,13 @@ class Bench {
         }
         const double rss_MB = static_cast<double>(usage.ru_maxrss) / 1024.0;
         std::printf("  wall %.2f s, peak RSS %.1f MB\n\n", wall, rss_MB);
+        // issue 20 target 3: the main command's sweep (60 s points) in <= 45 s on 2 cores; with a
+        // shorter --sweep-duration the row is the same sweep scaled down and is marked not met
+        const bool full = o_.sweepDuration_s == 60.0;
+        row("default sweep, 60 points on 2 threads, wall", fmt::format("{:.1f} s", wall),
+            fmt::format("{:g} s per point{}", o_.sweepDuration_s,
+                        full ? "" : " (target needs --sweep-duration 60)"),
+            "<= 45 s", full && wall <= 45.0);
         rows_.push_back({"peak RSS, 60-point sweep (2 threads)", fmt::format("{:.1f} MB", rss_MB),
                          fmt::format("{:.2f} s wall, {:g} s per point", wall, o_.sweepDuration_s),
                          "report", true});
@@ -561,11 +725,11 @@ class Bench {
         }
         const double ratio = process / thread;
         std::printf("  process %.3f s, thread %.3f s: ratio %.3f\n\n", process, thread, ratio);
-        rows_.push_back({"process isolation vs threads, wall time (4-point sweep)",
-                         fmt::format("{:.3f}", ratio),
-                         fmt::format("{:.3f} s / {:.3f} s, {:g} s per point", process, thread,
-                                     o_.sweepDuration_s),
-                         "report", std::isfinite(ratio)});
+        row("new features: worker processes vs threads, wall time (4-point sweep)",
+            fmt::format("{:.3f}", ratio),
+            fmt::format("{:.3f} s / {:.3f} s, {:g} s per point", process, thread,
+                        o_.sweepDuration_s),
+            "<= 1.02", ratio <= 1.02);
     }
 
     // hsu-cosim sweep of the built-in vehicle, --sweep-duration s per point, 2 slots, no
@@ -677,11 +841,10 @@ class Bench {
             const double ratio = py->first / ours;
             std::printf("  FMPy FMU2Slave loop:     %.3f s, a_w %.6f -> %.1fx slower\n", py->first,
                         py->second, ratio);
-            rows_.push_back({"FMPy loop / hsu-cosim wall time", fmt::format("{:.1f}", ratio),
-                             fmt::format("{:.2f} s / {:.3f} s", py->first, ours), ">= 3",
-                             ratio >= 3.0});
+            row("FMPy loop / hsu-cosim wall time", fmt::format("{:.1f}", ratio),
+                fmt::format("{:.2f} s / {:.3f} s", py->first, ours), ">= 5", ratio >= 5.0);
         } else {
-            rows_.push_back({"FMPy loop / hsu-cosim wall time", "not run", "", ">= 3", false});
+            row("FMPy loop / hsu-cosim wall time", "not run", "", ">= 5", false);
         }
         std::vector<std::string> lcArgs = {"--fmu-dir", o_.fmuDir.string()};
         lcArgs.insert(lcArgs.end(), common.begin(), common.end());
@@ -689,12 +852,16 @@ class Bench {
             const double ratio = lc->first / ours;
             std::printf("  libcosim (libcosimpy):   %.3f s, a_w %.6f -> ratio %.2f\n", lc->first,
                         lc->second, ratio);
-            rows_.push_back({"libcosim / hsu-cosim wall time", fmt::format("{:.2f}", ratio),
-                             fmt::format("{:.3f} s / {:.3f} s", lc->first, ours), "> 1 (aim 1.5)",
-                             ratio > 1.0});
+            row("libcosim / hsu-cosim wall time", fmt::format("{:.2f}", ratio),
+                fmt::format("{:.3f} s / {:.3f} s", lc->first, ours), ">= 5", ratio >= 5.0);
         } else {
-            rows_.push_back({"libcosim / hsu-cosim wall time", "not run", "", "> 1", false});
+            row("libcosim / hsu-cosim wall time", "not run", "", ">= 5", false);
         }
+        // Ecos (ecospy) needs a pip package and Debian's libtbb12, neither of which the
+        // project's setup installs; the row says so instead of a number.
+        row("Ecos (ecospy) / hsu-cosim wall time", "not run",
+            "ecospy is not in tools/requirements.txt (no cross-check script for it yet)", ">= 5",
+            false);
         std::printf("\n");
     }
 
@@ -714,6 +881,7 @@ class Bench {
     std::vector<Row> rows_;
     bench::CallStats statsAll_, statsCore_;  // the wrappers keep pointers: live as long as the FMUs
     double reference_ = 0.0;
+    monolithic::RunSettings baseline_;  // the fastest within 0.1 % (monolithicBaseline)
 };
 
 }  // namespace
