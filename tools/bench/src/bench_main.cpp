@@ -777,9 +777,11 @@ class Bench {
         return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
     }
 
-    // a crosscheck script's JSON "wall_time_s" and "driverWeightedRms"
-    std::optional<std::pair<double, double>> script(const std::string& name,
-                                                    std::vector<std::string> extra) {
+    // a crosscheck script's JSON wall time and weighted rms (keys `wallKey`, `rmsKey`)
+    std::optional<std::pair<double, double>> script(
+        const std::string& name, std::vector<std::string> extra,
+        const std::string& wallKey = "wall_time_s",
+        const std::string& rmsKey = "driverWeightedRms") {
         const fs::path file = o_.crosscheckDir / name;
         if (!fs::is_regular_file(file) || !fs::exists(o_.python)) {
             std::printf("  %s or %s missing: skipped\n", file.c_str(), o_.python.c_str());
@@ -796,7 +798,8 @@ class Bench {
         text << in.rdbuf();
         fs::remove(json);
         if (status != 0) {
-            std::printf("  %s exited with %d (77: libcosimpy/FMU missing)\n", name.c_str(), status);
+            std::printf("  %s exited with %d (77: its Python package or an FMU missing)\n",
+                        name.c_str(), status);
             return std::nullopt;
         }
         auto number = [&](const std::string& key) {
@@ -807,7 +810,7 @@ class Bench {
             }
             return std::stod(s.substr(at + key.size() + 3));
         };
-        return std::make_pair(number("wall_time_s"), number("driverWeightedRms"));
+        return std::make_pair(number(wallKey), number(rmsKey));
     }
 
     // the project's master vs FMPy's FMU2Slave loop and vs libcosim, same FMUs and step
@@ -857,12 +860,59 @@ class Bench {
         } else {
             row("libcosim / hsu-cosim wall time", "not run", "", ">= 5", false);
         }
-        // Ecos (ecospy) needs a pip package and Debian's libtbb12, neither of which the
-        // project's setup installs; the row says so instead of a number.
-        row("Ecos (ecospy) / hsu-cosim wall time", "not run",
-            "ecospy is not in tools/requirements.txt (no cross-check script for it yet)", ">= 5",
-            false);
+        ecos(T);
         std::printf("\n");
+    }
+
+    // Ecos (tests/crosscheck/ecos_ride.py) runs the shipped ride.ssp as it is: its parameter
+    // sets, no static equilibrium, inputs held over the step (its own wall time, in its Python
+    // process after the import, FMU loading included). Ours on the same file and algorithm:
+    // `hsu-cosim simulate ride.ssp --no-equilibrium --no-extrapolation` as a whole process
+    // (FMU unpacking included), the minimum of the repeats.
+    void ecos(double T) {
+        const fs::path ssp = o_.cosimExe.parent_path() / "ride.ssp";
+        const fs::path csv =
+            fs::temp_directory_path() / fmt::format("hsu-bench-{}-e.csv", getpid());
+        const std::vector<std::string> ours = {o_.cosimExe.string(),
+                                               "simulate",
+                                               ssp.string(),
+                                               "--step",
+                                               "0.001",
+                                               "--stop-time",
+                                               fmt::format("{}", T),
+                                               "--no-equilibrium",
+                                               "--no-extrapolation",
+                                               "--out",
+                                               csv.string()};
+        double oursWall = 1e300;
+        for (int r = 0; r < o_.repeat; ++r) {
+            rusage u{};
+            const auto t0 = Clock::now();
+            const int status = spawn(ours, "/dev/null", &u);
+            if (status == 0) {
+                oursWall = std::min(oursWall, secondsSince(t0));
+            }
+        }
+        fs::remove(csv);
+        fs::remove(fs::path(csv).replace_extension(".json"));
+        const auto ec =
+            script("ecos_ride.py",
+                   {"--cosim", o_.cosimExe.string(), "--ssp", ssp.string(), "--step", "0.001",
+                    "--stop-time", fmt::format("{}", T), "--tolerance", "1e-6"},
+                   "ecos_wall_time_s", "ecos_driverWeightedRms");
+        if (!ec || oursWall > 1e299) {
+            row("Ecos (ecospy) / hsu-cosim wall time", "not run",
+                "ecos_ride.py or hsu-cosim simulate of ride.ssp failed (see above)", ">= 5", false);
+            return;
+        }
+        const double ratio = ec->first / oursWall;
+        std::printf(
+            "  Ecos (ecospy), ride.ssp held inputs: %.3f s, a_w %.6f; hsu-cosim simulate "
+            "(whole process) %.3f s -> ratio %.2f\n",
+            ec->first, ec->second, oursWall, ratio);
+        row("Ecos / hsu-cosim wall time (ride.ssp, held inputs)", fmt::format("{:.2f}", ratio),
+            fmt::format("{:.3f} s / {:.3f} s (ours a whole process)", ec->first, oursWall), ">= 5",
+            ratio >= 5.0);
     }
 
     void printSummary() {
