@@ -238,15 +238,9 @@ class Bench {
         std::printf("== hsu-cosim simulate vs hsu-monolithic (whole processes, %g s point) ==\n",
                     o_.duration_s);
         const fs::path csv = fs::temp_directory_path() / fmt::format("hsu-bench-{}.csv", getpid());
-        std::vector<std::string> cosim = {o_.cosimExe.string(),
-                                          "simulate",
-                                          o_.ssd.string(),
-                                          "--fmu-dir",
-                                          o_.fmuDir.string(),
-                                          "--stop-time",
-                                          fmt::format("{}", o_.duration_s),
-                                          "--out",
-                                          csv.string()};
+        std::vector<std::string> cosim = cosimArgs("simulate");
+        cosim.insert(cosim.end(),
+                     {"--stop-time", fmt::format("{}", o_.duration_s), "--out", csv.string()});
         for (const auto& a :
              pointAssignments(o_.orifice_mm, o_.groundVelocity_m_s, o_.duration_s)) {
             cosim.push_back("--set");
@@ -736,20 +730,16 @@ class Bench {
     // figure, into `out`; then `extra`
     std::vector<std::string> sweepArgs(const fs::path& out,
                                        const std::vector<std::string>& extra) const {
-        std::vector<std::string> args = {o_.cosimExe.string(),
-                                         "sweep",
-                                         o_.ssd.string(),
-                                         "--fmu-dir",
-                                         o_.fmuDir.string(),
-                                         "--set",
-                                         fmt::format("hull.sweepDuration={}", o_.sweepDuration_s),
-                                         "--threads",
-                                         "2",
-                                         "--no-plot",
-                                         "--out",
-                                         out.string()};
+        std::vector<std::string> args = cosimArgs("sweep");
+        args.insert(args.end(), {"--set", fmt::format("hull.sweepDuration={}", o_.sweepDuration_s),
+                                 "--threads", "2", "--no-plot", "--out", out.string()});
         args.insert(args.end(), extra.begin(), extra.end());
         return args;
+    }
+
+    // hsu-cosim COMMAND on the built-in vehicle's system file and FMU folder
+    std::vector<std::string> cosimArgs(const char* command) const {
+        return {o_.cosimExe.string(), command, o_.ssd.string(), "--fmu-dir", o_.fmuDir.string()};
     }
 
     // runs a child process, stdout to `stdoutFile`; returns its exit status
