@@ -3,7 +3,7 @@
 // random numbers (two runs identical; a scan smooth where fresh seeds make it ragged), bad input
 // refused by name before any run, 1 and 2 threads and 2 MPI ranks identical, --resume replaying
 // the journal, and on the vehicle: the optimum orifice of the 0.3 m/s swept sine against the
-// grid sweep's parabola optimum.
+// grid sweep's parabola optimum, and the random-terrain study repeatable with common seeds.
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
@@ -341,6 +341,28 @@ TEST_F(CosimOptimize, SineOptimumAgreesWithTheSweepParabolaOnTheVehicle) {
     EXPECT_NEAR(jsonNumber(j, "pre_orifice_mm"), grid, 0.05) << j;
     EXPECT_LE(jsonNumber(j, "evaluations"), 20.0) << j;
     EXPECT_NE(j.find("\"name\": \"all\""), std::string::npos) << j;
+}
+
+// The shipped random-terrain study (common random numbers on the vehicle), shortened to 3
+// evaluations of 3 s roads: two runs, on 2 threads and on 1, give byte-identical optimize.json
+// and history.csv, and every scenario x seed point ran (4 x 2 per evaluation).
+TEST_F(CosimOptimize, TerrainStudyWithCommonSeedsIsRepeatableOnTheVehicle) {
+    const fs::path shipped =
+        fs::path(COSIM_TEST_RIDE_SSD).parent_path() / "studies" / "optimize_terrain.toml";
+    std::string text = readAll(shipped);
+    const auto at = text.find("max_evaluations = 20");
+    ASSERT_NE(at, std::string::npos) << shipped;
+    text.replace(at, 20, "max_evaluations = 3");
+    const auto f = file("terrain.toml", text);
+    const std::string args = "--stop-time 3 --fmu-dir " + quote(COSIM_TEST_FMU_DIR);
+    ASSERT_EQ(optimize(f, "r2", args + " --threads 2"), 0) << read("r2.log");
+    ASSERT_EQ(optimize(f, "r1", args + " --threads 1"), 0) << read("r1.log");
+    const std::string json = read("r2/optimize.json");
+    EXPECT_EQ(read("r1/optimize.json"), json);
+    EXPECT_EQ(read("r1/history.csv"), read("r2/history.csv"));
+    EXPECT_NE(json.find("\"points_per_evaluation\": 8"), std::string::npos) << json;
+    EXPECT_NE(json.find("\"evaluations\": 3"), std::string::npos) << json;
+    EXPECT_GT(jsonNumber(json, "objective"), 0.0) << json;  // W, a mean power
 }
 
 }  // namespace
