@@ -153,6 +153,30 @@ class ClosedForms(unittest.TestCase):
 
 
 
+class OptimizedCompromise(unittest.TestCase):
+    """paperlib/compromise: 3 mm on the grid against the optimised compromises of
+    optimize_paper.toml (mean and worst case), with answers computed by hand."""
+
+    def test_row_from_both_optima(self):
+        from paperlib import compromise as K
+        # 3 mm: 0.30, 0.40, 0.55, 0.75 -> mean 0.5, worst 0.75
+        sweep = sweep_of({v: ([2.0, 3.0, 4.0], [a + 0.1, a, a - 0.01]) for v, a in
+                          {0.2: 0.30, 0.3: 0.40, 0.4: 0.55, 0.5: 0.75}.items()})
+        mean = K.Compromise("mean", 3.9, 0.48, 9, "xtol_rel reached", 1.0)
+        worst = K.Compromise("max", 4.7, 0.70, 17, "xtol_rel reached", 1.0)
+        row = K.claim(sweep, [0.2, 0.3, 0.4, 0.5], mean, worst)
+        self.assertIn("3 mm +4.2 %", row.ours)   # 0.5 / 0.48
+        self.assertIn("3 mm +7.1 %", row.ours)   # 0.75 / 0.70
+        self.assertIn("3.90 mm", row.ours)
+        self.assertTrue(row.holds)
+        self.assertFalse(K.claim(sweep, [0.2, 0.3, 0.4, 0.5], mean,
+                                 K.Compromise("max", 4.7, 0.68, 17, "", 1.0)).holds)  # +10.3 %
+        self.assertIsNone(K.claim(sweep_of({0.3: ([2.0, 4.0], [0.4, 0.41])}), [0.3], mean, worst))
+        old = [C.Claim("Fig. 15", K.PAPER, "grid", True), C.Claim("Fig. 8", "x", "y", True)]
+        self.assertEqual(K.replace_row(old, row), [row, old[1]])
+        self.assertEqual(K.replace_row(old[1:], row), [old[1], row])
+
+
 class SemiActiveComparison(unittest.TestCase):
     """paperlib/semiactive.compare: per velocity the best passive grid point and the best
     semi-active point, on tables whose answers are read off by eye."""

@@ -34,7 +34,7 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 
 from paperlib import claims as C  # noqa: E402
-from paperlib import figures, semiactive, vehicle  # noqa: E402
+from paperlib import compromise, figures, semiactive, vehicle  # noqa: E402
 from paperlib.rig import FmuError, HsuFmu  # noqa: E402
 from paperlib.vehicle import SweepError  # noqa: E402
 
@@ -115,6 +115,9 @@ def parse_args(argv):
     ap.add_argument("--trial-curve-only", action="store_true",
                     help="for --trial, only the 0.5 m/s curve (skip the optima at 0.2–0.4 m/s)")
     ap.add_argument("--no-vehicle", action="store_true", help="skip Fig. 15 (HSU claims only)")
+    ap.add_argument("--no-optimize", action="store_true",
+                    help="the '3 mm is a good compromise' row from the grid alone, without running "
+                         "optimize_paper.toml (mean and worst case; skipped with --quick too)")
     ap.add_argument("--semiactive", nargs="?", const=REPO / "tools" / "cosim" / "studies" / "semiactive.toml",
                     type=Path, default=None, metavar="STUDY.toml",
                     help="also the semi-active vehicle (issue 19): run the study (default "
@@ -460,6 +463,11 @@ def main(argv=None) -> int:
                                  "equal to ms·g/6 by construction (ms = 6 × 3.5 t, vehicle_core/MODEL.md §9 Q1)"))
         f15 = C.fig15(main_sweep)
         claims += C.fig15_claims(f15)
+        try:
+            claims = optimized_compromise(args, main_sweep, claims)
+        except SweepError as exc:
+            print(f"reproduce: {exc}", file=sys.stderr)
+            return 3
         figures.fig15(args.out / "fig15_ride_sweep.png", main_sweep,
                       "Fig. 15: weighted rms at the driver (defaults, log sweep 60 s, U = 4 m/s)")
         rows, worst = compare_physics_md(main_sweep)
@@ -516,6 +524,21 @@ def main(argv=None) -> int:
         if c.holds is False:
             log(f"  not met: {c.item}: {c.paper}: {c.ours}")
     return 1 if (args.strict and n_fail) else 0
+
+
+def optimized_compromise(args, sweep, claims: list[C.Claim]) -> list[C.Claim]:
+    """The "3 mm is a good compromise" row computed by optimize_paper.toml (issue 18): the
+    optimised compromise orifice, mean and worst case over the four velocities, against 3 mm on the
+    grid. The grid-only row stays with --quick, --no-optimize or other velocities."""
+    if args.quick or args.no_optimize or sorted(args.ground_velocity) != VELOCITIES:
+        return claims
+    study = REPO / "tools" / "cosim" / "studies" / "optimize_paper.toml"
+    log(f"reproduce: the compromise orifice through {study.name} (mean and worst case)")
+    found = {c: compromise.run_optimize(args.cosim, study, args.out / "cache" / f"optimize_paper_{c}", c,
+                                        threads=args.threads, reuse=args.reuse, fmu_dir=args.fmu_dir, log=log)
+             for c in ("mean", "max")}
+    row = compromise.claim(sweep, VELOCITIES, found["mean"], found["max"])
+    return claims if row is None else compromise.replace_row(claims, row)
 
 
 def semiactive_section(args, main_sweep) -> list[str]:
