@@ -344,9 +344,9 @@ TEST_F(CosimOptimize, SineOptimumAgreesWithTheSweepParabolaOnTheVehicle) {
 }
 
 // The shipped random-terrain study (common random numbers on the vehicle), shortened to 3
-// evaluations of 3 s roads: two runs, on 2 threads and on 1, give byte-identical optimize.json
-// and history.csv, and every scenario x seed point ran (4 x 2 per evaluation).
-TEST_F(CosimOptimize, TerrainStudyWithCommonSeedsIsRepeatableOnTheVehicle) {
+// evaluations of 3 s roads: runs on 2 threads, on 1 and on 2 MPI ranks give byte-identical
+// optimize.json and history.csv, and every scenario x seed point ran (4 x 2 per evaluation).
+TEST_F(CosimOptimize, TerrainStudyIsIdenticalOnThreadsAndMpiRanksOnTheVehicle) {
     const fs::path shipped =
         fs::path(COSIM_TEST_RIDE_SSD).parent_path() / "studies" / "optimize_terrain.toml";
     std::string text = readAll(shipped);
@@ -363,6 +363,13 @@ TEST_F(CosimOptimize, TerrainStudyWithCommonSeedsIsRepeatableOnTheVehicle) {
     EXPECT_NE(json.find("\"points_per_evaluation\": 8"), std::string::npos) << json;
     EXPECT_NE(json.find("\"evaluations\": 3"), std::string::npos) << json;
     EXPECT_GT(jsonNumber(json, "objective"), 0.0) << json;  // W, a mean power
+    if (std::string(COSIM_TEST_MPIEXEC).empty()) {
+        GTEST_SKIP() << "built without MPI (HSU_WITH_MPI=OFF or libopenmpi-dev missing)";
+    }
+    ASSERT_EQ(optimize(f, "m2", args, quote(COSIM_TEST_MPIEXEC) + " --oversubscribe -n 2 "), 0)
+        << read("m2.log");
+    EXPECT_EQ(read("m2/optimize.json"), json);
+    EXPECT_EQ(read("m2/history.csv"), read("r2/history.csv"));
 }
 
 }  // namespace
