@@ -129,7 +129,7 @@ class HsuFmuModel final : public fmu::Model {
         characteristic_ = characteristic;
     }
 
-    fmu::IntegratorOptions integratorOptions(const fmu::Values&) const override {
+    fmu::IntegratorOptions integratorOptions(const fmu::Values& v) const override {
         fmu::IntegratorOptions o;
         // fmi2SetupExperiment's tolerance overrides the relative one. 1e-5 on M (static M is of
         // order 0.05-0.8 kg; 1e-8 kg is ~10 Pa of P1, ~0.1 N of wheel force; E is rtol-bound)
@@ -143,7 +143,18 @@ class HsuFmuModel final : public fmu::Model {
         // communication point where the master sets new inputs needs no CVODE restart, and
         // not restarting halves the cost of a step (tools/bench, hsu-microbench HsuFmuDoStep).
         o.restartOnInputChange = false;
+        // semiActive adds the actuator's state to CVODE's weighted rms error norm: at rest (a
+        // constant command, its error exactly 0) the norm over 3 states is sqrt(2/3) of the
+        // one over M and E, so the same tolerances would take larger steps than the passive
+        // unit. Tolerances scaled by sqrt(2/3) give the passive norm, and the passive law's
+        // steps, to rounding (hsu_core/MODEL.md §2, "A moving pre-orifice").
+        if (v.boolean(kSemiActive))
+            o.toleranceScale = std::sqrt(2.0 / 3.0);
         return o;
+    }
+
+    bool inputUsed(ValueReference vr) const override {
+        return semiActive_ || vr != kOrificeDiameterCommand;
     }
 
     void initialState(const fmu::Values& v, double, std::span<double> x) override {

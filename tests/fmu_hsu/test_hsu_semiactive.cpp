@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <limits>
 #include <string>
@@ -28,7 +29,8 @@ struct RigRun {
     std::vector<double> t, force, diameter;
 };
 RigRun rigRun(const std::function<void(Hsu&)>& setup, double f_Hz, double a_m, double end_s,
-              double h_s, const std::function<double(double)>& command = {}, double rtol = 0.0) {
+              double h_s, const std::function<double(double)>& command = {}, double rtol = 0.0,
+              bool smoothRate = false) {
     Hsu hsu("semi");
     EXPECT_EQ(hsu.setBoolean("rigMode", true), fmi2OK);
     setup(hsu);
@@ -51,6 +53,9 @@ RigRun rigRun(const std::function<void(Hsu&)>& setup, double f_Hz, double a_m, d
         EXPECT_EQ(hsu.setReal("stroke", x(t)), fmi2OK);
         EXPECT_EQ(hsu.setReal("strokeRate", u(t)), fmi2OK);
         EXPECT_EQ(hsu.setDerivative("stroke", (x(t + h_s) - x(t)) / h_s), fmi2OK);
+        if (smoothRate) {
+            EXPECT_EQ(hsu.setDerivative("strokeRate", (u(t + h_s) - u(t)) / h_s), fmi2OK);
+        }
         if (command) {
             EXPECT_EQ(hsu.setReal("orificeDiameterCommand", command(t)), fmi2OK);
         }
@@ -216,4 +221,114 @@ TEST(HsuFmuSemiActive, BadActuatorParametersAreRefused) {
     EXPECT_EQ(hsu.enterInit(), fmi2OK);
     EXPECT_EQ(hsu.exitInit(), fmi2Error);
     EXPECT_NE(hsu.sink.all().find("semiActive"), std::string::npos) << hsu.sink.all();
+}
+
+namespace {
+
+// The largest |a - b| / |b| over the samples (strutForce = P1 ap1 > 0 on these loops).
+double maxRelativeDifference(const std::vector<double>& a, const std::vector<double>& b) {
+    EXPECT_EQ(a.size(), b.size());
+    double worst = 0.0;
+    for (std::size_t k = 0; k < std::min(a.size(), b.size()); ++k)
+        worst = std::max(worst, std::abs(a[k] - b[k]) / std::abs(b[k]));
+    return worst;
+}
+
+// The recorded rig cases of tests/data (f, dv1) at the FMU's own tolerance, 1 ms, 2 cycles.
+struct RigCase {
+    double f_Hz, dv1_m;
+};
+constexpr RigCase kRigCases[] = {{1.0, 1e-3}, {1.0, 3e-3}, {1.0, 8e-3}, {9.0, 1e-3}};
+constexpr double kRigAmplitude_m = 0.5 * 0.08452365234813988;  // x_max/2 (tests/data/README.md)
+
+RigRun passiveRig(const RigCase& c, bool tables) {
+    return rigRun(
+        [&](Hsu& h) {
+            EXPECT_EQ(h.setBoolean("useLookupTables", tables), fmi2OK);
+            EXPECT_EQ(h.setReal("preOrificeDiameter", c.dv1_m), fmi2OK);
+        },
+        c.f_Hz, kRigAmplitude_m, 2.0 / c.f_Hz, 1e-3);
+}
+RigRun passiveLawRig(const RigCase& c, bool tables) {
+    return rigRun(
+        [&](Hsu& h) {
+            EXPECT_EQ(h.setBoolean("useLookupTables", tables), fmi2OK);
+            EXPECT_EQ(h.setBoolean("semiActive", true), fmi2OK);
+        },
+        c.f_Hz, kRigAmplitude_m, 2.0 / c.f_Hz, 1e-3, [&](double) { return c.dv1_m; });
+}
+
+// One rig case on the exact relations (useLookupTables = false) at the FMU's own tolerance, or
+// the experiment tolerance rtol: the passive unit, or the semi-active one with the command held at
+// the case's dv1 (the passive law).
+RigRun exactRig(const RigCase& c, bool semiActive, double rtol = 0.0, bool smoothRate = false) {
+    return rigRun(
+        [&](Hsu& h) {
+            EXPECT_EQ(h.setBoolean("useLookupTables", false), fmi2OK);
+            EXPECT_EQ(h.setBoolean("semiActive", semiActive), fmi2OK);
+            EXPECT_EQ(h.setReal("preOrificeDiameter", c.dv1_m), fmi2OK);
+        },
+        c.f_Hz, kRigAmplitude_m, 2.0 / c.f_Hz, 1e-3, [&](double) { return c.dv1_m; }, rtol,
+        smoothRate);
+}
+
+}  // namespace
+
+// The passive law on a semi-active unit (semiActive = true, the command held at dv1) against the
+// fixed orifice, both on the exact relations, at the FMU's own rtol 1e-5. The valve law is the same
+// function of (dP, dv1) bit for bit, the actuator's state rests exactly (its error is 0) and the
+// tolerances scaled by sqrt(2/3) give CVODE the passive unit's error norm, but only to rounding
+// (1/(s rtol |y| + s atol) is not s^-1/(rtol |y| + atol) bit for bit). What is left is how the
+// integrator amplifies a rounding-level change, which the passive unit shows against itself with
+// its tolerance one ulp larger: on this rig (stroke rate set without a derivative, so CVODE
+// restarts at each 1 ms step) 2.4e-9 ... 7.0e-7 of the force; the passive law lies within 4 times
+// that (measured 4.1e-9 ... 8.3e-7; without the scale 7.0e-5 ... 2.8e-2). So 1e-9 holds only where
+// the passive unit itself holds it against a one-ulp change (hsu_core/MODEL.md §2).
+TEST(HsuFmuSemiActive, PassiveLawOnTheExactRelationsIsWithinTheOneUlpSpread) {
+    for (const RigCase& c : kRigCases) {
+        const RigRun fixed = exactRig(c, false, 1e-5);
+        const RigRun ulp = exactRig(c, false, std::nextafter(1e-5, 1.0));
+        const RigRun semi = exactRig(c, true);
+        const double spread = maxRelativeDifference(ulp.force, fixed.force);
+        const double rel = maxRelativeDifference(semi.force, fixed.force);
+        EXPECT_LE(rel, std::max(1e-9, 4 * spread)) << c.f_Hz << " Hz, dv1 = " << c.dv1_m;
+        EXPECT_LT(rel, 2e-6) << c.f_Hz << " Hz, dv1 = " << c.dv1_m;
+        std::printf("[ measured ] %g Hz, %g mm: passive law %.2e, passive one-ulp spread %.2e\n",
+                    c.f_Hz, c.dv1_m * 1e3, rel, spread);
+    }
+}
+
+// With the shipped tables (the FMU's default) the passive unit's valve is the Rv(dP) table of its
+// one preOrificeDiameter, the semi-active unit's the exact law (a moving orifice has no such
+// table): the loops then differ by the table's interpolation error, measured as the passive
+// unit's exact-against-table difference (7.3e-6 of the force at 1 Hz 1 mm ... 8.7e-8 at 8 mm).
+TEST(HsuFmuSemiActive, PassiveLawAgainstTheValveTableDiffersByTheTableErrorOnly) {
+    for (const RigCase& c : kRigCases) {
+        const RigRun table = passiveRig(c, /*tables=*/true);
+        const RigRun exact = passiveRig(c, /*tables=*/false);
+        const RigRun semi = passiveLawRig(c, /*tables=*/true);
+        const double tableShare = maxRelativeDifference(exact.force, table.force);
+        const double rel = maxRelativeDifference(semi.force, table.force);
+        EXPECT_LE(rel, 2 * tableShare + 2e-6) << c.f_Hz << " Hz, dv1 = " << c.dv1_m;
+        std::printf("[ measured ] %g Hz, %g mm: semi-active vs table %.2e, exact vs table %.2e\n",
+                    c.f_Hz, c.dv1_m * 1e3, rel, tableShare);
+    }
+}
+
+// semiActive = false with a moving command set without a derivative (a controller connected,
+// laws 2-5) on the smooth rig (every input with its derivative: CVODE keeps its history across
+// steps, where any restart would show): the four recorded cases bit for bit as without the
+// command. (Before the HSU declared the command unused when not semiActive, each changed command
+// restarted CVODE and the vehicle with a controller moved by 1e-4.)
+TEST(HsuFmuSemiActive, PassiveIgnoresAMovingCommandOnTheRecordedCases) {
+    for (const RigCase& c : kRigCases) {
+        auto setup = [&](Hsu& h) { EXPECT_EQ(h.setReal("preOrificeDiameter", c.dv1_m), fmi2OK); };
+        const RigRun plain =
+            rigRun(setup, c.f_Hz, kRigAmplitude_m, 2.0 / c.f_Hz, 1e-3, {}, 0.0, true);
+        const RigRun commanded = rigRun(
+            setup, c.f_Hz, kRigAmplitude_m, 2.0 / c.f_Hz, 1e-3,
+            [](double t) { return std::clamp(2e-3 + 3e-3 * std::sin(40 * t), 1e-3, 4e-3); }, 0.0,
+            true);
+        EXPECT_EQ(maxRelativeDifference(commanded.force, plain.force), 0.0) << c.f_Hz;
+    }
 }

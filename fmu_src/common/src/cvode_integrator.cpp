@@ -33,6 +33,9 @@ void IntegratorOptions::validate(std::size_t stateCount) const {
         fail("maxStepSize", maxStepSize, ">= 0 (0: no limit)");
     if (maxOrder < 1 || maxOrder > 5)
         fail("maxOrder", maxOrder, "in 1..5");
+    if (!(toleranceScale > 0.0 && toleranceScale <= 1.0)) {
+        fail("toleranceScale", toleranceScale, "in (0, 1]");
+    }
     if (!absoluteTolerances.empty()) {
         if (absoluteTolerances.size() != stateCount) {
             fail("absoluteTolerances.size()", static_cast<double>(absoluteTolerances.size()),
@@ -230,16 +233,18 @@ CvodeIntegrator::CvodeIntegrator(std::size_t stateCount, const IntegratorOptions
     m.check(CVodeSetErrHandlerFn(m.cvode, &Impl::errorHandler, &m), "CVodeSetErrHandlerFn");
     m.check(CVodeInit(m.cvode, &Impl::rhsCallback, 0.0, m.y), "CVodeInit");
     m.check(CVodeSetUserData(m.cvode, &m), "CVodeSetUserData");
+    const double scale = options.toleranceScale;
+    const double rtol = options.relativeTolerance * scale;
     if (options.absoluteTolerances.empty()) {
-        m.check(CVodeSStolerances(m.cvode, options.relativeTolerance, options.absoluteTolerance),
+        m.check(CVodeSStolerances(m.cvode, rtol, options.absoluteTolerance * scale),
                 "CVodeSStolerances");
     } else {
         N_Vector atol = N_VNew_Serial(n, m.ctx);
         if (!atol)
             throw Error("CVODE setup: N_VNew_Serial failed");
         for (sunindextype i = 0; i < n; ++i)
-            NV_Ith_S(atol, i) = options.absoluteTolerances[static_cast<std::size_t>(i)];
-        const int flag = CVodeSVtolerances(m.cvode, options.relativeTolerance, atol);
+            NV_Ith_S(atol, i) = options.absoluteTolerances[static_cast<std::size_t>(i)] * scale;
+        const int flag = CVodeSVtolerances(m.cvode, rtol, atol);
         N_VDestroy(atol);  // CVODE keeps its own copy
         m.check(flag, "CVodeSVtolerances");
     }

@@ -496,7 +496,8 @@ fmi2Status Instance::setReal(const fmi2ValueReference vr[], std::size_t nvr,
         if (state_ == kStepComplete) {
             if (v.causality == Causality::Input) {
                 noteInputSet(i);
-                if (!sameWithinRounding(value[k], values_.extrapolated(i, time_)))
+                if (!sameWithinRounding(value[k], values_.extrapolated(i, time_)) &&
+                    model_->inputUsed(vr[k]))
                     changedInputs_.push_back(i);
             } else if (value[k] != s.real) {
                 if (!tunableChanged)
@@ -628,7 +629,7 @@ fmi2Status Instance::setRealInputDerivatives(const fmi2ValueReference vr[], std:
         Values::Slot& s = values_.slot(i);
         if (state_ == kStepComplete) {
             noteInputSet(i);
-            if (s.realDerivative != value[k])
+            if (s.realDerivative != value[k] && model_->inputUsed(vr[k]))
                 changedInputs_.push_back(i);
         }
         s.real = values_.extrapolated(i, time_);  // rebase the extrapolation at the current time

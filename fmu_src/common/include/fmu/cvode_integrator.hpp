@@ -25,6 +25,12 @@ struct IntegratorOptions {
     long lowerBandwidth = 0;
     // Per-state absolute tolerances [state units]; empty: absoluteTolerance for every state.
     std::vector<double> absoluteTolerances;
+    // Multiplies the relative and every absolute tolerance as CVODE receives them, after the
+    // experiment tolerance has replaced relativeTolerance (1: unchanged, bit for bit). CVODE's
+    // error test is a weighted rms over all N states; a model that adds states whose error
+    // is zero along a motion (the HSU's resting actuator, N = 3 instead of 2) shrinks that
+    // norm by sqrt(N_old / N), which the scale sqrt(N_old / N) compensates.
+    double toleranceScale = 1.0;
     // Restart CVODE (CVodeReInit) when a continuous Real input is set to a value other than
     // its extrapolation, or gets a new input derivative (fmu::Instance reads this). false: no
     // restart when every changed input comes with an input derivative (the importer says its

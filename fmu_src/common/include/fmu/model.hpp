@@ -102,6 +102,11 @@ class Model {
     // Solver settings (called at fmi2ExitInitializationMode, after initialState).
     virtual IntegratorOptions integratorOptions(const Values&) const { return {}; }
 
+    // false for a continuous input the configured model does not read (the HSU's
+    // orificeDiameterCommand without semiActive): setting it never restarts the integrator,
+    // so the run is bit for bit the one without that input set.
+    virtual bool inputUsed(ValueReference) const { return true; }
+
     // The initial states at the start time from parameters and inputs (after configure).
     // Called in initialization mode (for outputs asked early) and at fmi2ExitInitializationMode.
     virtual void initialState(const Values& values, double t, std::span<double> x) = 0;
