@@ -42,7 +42,8 @@ def read_study_csv(path: Path) -> list[SemiPoint]:
             def num(key: str) -> float:
                 text = row.get(key, "")
                 return float(text) if text not in ("", None) else math.nan
-            out.append(SemiPoint(int(num("control_law")), num("skyhook_gain"),
+            law = num("control_law")  # no column: semiactive.toml's [set] continuous skyhook
+            out.append(SemiPoint(int(law) if math.isfinite(law) else 3, num("skyhook_gain"),
                                  num("ground_velocity_m_s"), num("wk_rms_m_s2"),
                                  num("stop_contacts"), num("liftoff_fraction"),
                                  row.get("status", "ok")))
@@ -154,3 +155,107 @@ def section(rows: list[Row], figure_name: str, study_note: str) -> list[str]:
            f"each ground velocity. {study_note}", ""]
     out += table(rows) + ["", f"Figure: `{figure_name}`.", ""]
     return out
+
+
+# ---- random terrain (hull terrainMode 3): passive orifice grid against semi-active gains -------
+
+@dataclass
+class TerrainRow:
+    roughness_m3: float        # ISO 8608 Gd(n0)
+    design: float              # orifice (m) or skyhook gain of the best design
+    seeds: int
+    rms: float                 # means over the seeds
+    absorbed_power_w: float
+    stop_contacts: float
+    liftoff_fraction: float
+
+
+ISO_CLASSES = {16e-6: "A", 64e-6: "B", 256e-6: "C", 1024e-6: "D", 4096e-6: "E"}
+
+
+def terrain_class(roughness_m3: float) -> str:
+    for g, name in ISO_CLASSES.items():
+        if math.isclose(g, roughness_m3, rel_tol=1e-6):
+            return name
+    return f"Gd(n0) {roughness_m3:g} m³"
+
+
+def best_per_roughness(path: Path, design_column: str) -> list[TerrainRow]:
+    """A study's sweep.csv over (design, seed, roughness): per roughness the design whose mean
+    weighted rms over the seeds is smallest, with its seed means (points that failed: skipped)."""
+    groups: dict[tuple[float, float], list[dict]] = {}
+    with open(path, newline="") as f:
+        for row in csv.DictReader(f):
+            if row.get("status", "ok") != "ok":
+                continue
+            key = (float(row["roughness_m3"]), float(row[design_column]))
+            groups.setdefault(key, []).append(row)
+
+    def mean(rows: list[dict], column: str) -> float:
+        return sum(float(r[column]) for r in rows) / len(rows)
+
+    best: dict[float, TerrainRow] = {}
+    for (g, design), rows in sorted(groups.items()):
+        cand = TerrainRow(g, design, len(rows), mean(rows, "wk_rms_m_s2"),
+                          mean(rows, "hull.driverAbsorbedPower"), mean(rows, "stop_contacts"),
+                          mean(rows, "liftoff_fraction"))
+        if g not in best or cand.rms < best[g].rms:
+            best[g] = cand
+    return [best[g] for g in sorted(best)]
+
+
+def terrain_table(passive: list[TerrainRow], semi: list[TerrainRow]) -> list[str]:
+    out = ["| ISO class | best passive orifice (mm) | passive Wk rms (m/s²) | absorbed power (W) | "
+           "stop contacts | lift-off | best skyhook gain | semi-active Wk rms (m/s²) | change | "
+           "absorbed power (W) | change | stop contacts | lift-off |",
+           "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    by_g = {s.roughness_m3: s for s in semi}
+    for p in passive:
+        s = by_g.get(p.roughness_m3)
+        if s is None:
+            continue
+        out.append(f"| {terrain_class(p.roughness_m3)} | {1e3 * p.design:g} | {p.rms:.4f} | "
+                   f"{p.absorbed_power_w:.4f} | {p.stop_contacts:g} | {p.liftoff_fraction:.3%} | "
+                   f"{s.design:g} | {s.rms:.4f} | {100 * (s.rms / p.rms - 1):+.1f} % | "
+                   f"{s.absorbed_power_w:.4f} | "
+                   f"{100 * (s.absorbed_power_w / p.absorbed_power_w - 1):+.1f} % | "
+                   f"{s.stop_contacts:g} | {s.liftoff_fraction:.3%} |")
+    return out
+
+
+def terrain_figure(path: Path, passive_csv: Path, semi: list[TerrainRow]) -> Path:
+    """Seed-mean Wk rms and absorbed power of the passive orifice grid per ISO class, with the
+    best semi-active gain as a horizontal line."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    groups: dict[float, dict[float, list[dict]]] = {}
+    with open(passive_csv, newline="") as f:
+        for row in csv.DictReader(f):
+            if row.get("status", "ok") == "ok":
+                g = float(row["roughness_m3"])
+                groups.setdefault(g, {}).setdefault(float(row["pre_orifice_m"]), []).append(row)
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
+    for ax, column, label in ((axes[0], "wk_rms_m_s2", "Wk weighted rms at the driver (m/s²)"),
+                              (axes[1], "hull.driverAbsorbedPower", "absorbed power (W)")):
+        for i, (g, by_d) in enumerate(sorted(groups.items())):
+            color = f"C{i}"
+            d = sorted(by_d)
+            ax.plot([1e3 * x for x in d],
+                    [sum(float(r[column]) for r in by_d[x]) / len(by_d[x]) for x in d], "o-",
+                    color=color, label=f"passive, class {terrain_class(g)}")
+            s = next((s for s in semi if math.isclose(s.roughness_m3, g)), None)
+            if s is not None:
+                value = s.rms if column == "wk_rms_m_s2" else s.absorbed_power_w
+                ax.axhline(value, color=color, ls="--",
+                           label=f"skyhook gain {s.design:g}, class {terrain_class(g)}")
+        ax.set(xlabel="pre-orifice diameter (mm)", ylabel=label)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    axes[0].set_title("ISO 8608 random road: passive orifice vs semi-active")
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
