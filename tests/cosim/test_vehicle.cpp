@@ -98,6 +98,37 @@ TEST_F(CosimVehicle, StartsAtStaticEquilibriumWithoutSettlingTransient) {
     EXPECT_GT(settling.maxHeave_m, 1e-4);
 }
 
+// issue 20: the default coupling reads the FMUs' <ModelStructure>: the HSUs' wheelForce depends
+// at once on wheelTravel, the hull's wheelTravel is a state; so the HSUs step first, and the run
+// is bit for bit Gauss-Seidel in the order hsu1..hsu6, hull (and differs from the .ssd order,
+// hull first).
+TEST_F(CosimVehicle, FeedthroughFirstStepsTheHsusBeforeTheHull) {
+    REQUIRE_VEHICLE_FMUS(dir);
+    const auto ssd = readSsd(COSIM_TEST_RIDE_SSD, {*dir});
+    FmuCache cache;
+    Runner runner(ssd, cache, sink_, ride::plugin());
+    const auto& hsu = runner.system().instance("hsu1").description();
+    const auto& hull = runner.system().instance("hull").description();
+    EXPECT_TRUE(hsu.hasDirectFeedthrough(hsu.at("wheelForce")));
+    EXPECT_FALSE(hull.hasDirectFeedthrough(hull.at("wheelTravel[1]")));
+    EXPECT_TRUE(hull.hasDirectFeedthrough(hull.at("driverAcceleration")));
+    RunSettings s;
+    s.stopTime_s = 0.3;
+    const std::vector<Assignment> point = {{"hull", "sweepDuration", "0.3"}};
+    auto rms = [&](Coupling coupling, std::vector<std::string> order) {
+        s.algorithm.coupling = coupling;
+        s.algorithm.order = std::move(order);
+        return runner.run(point, s).metrics.at(static_cast<std::size_t>(ride::Metric::WkRms));
+    };
+    EXPECT_EQ(RunSettings{}.algorithm.coupling, Coupling::FeedthroughFirst);
+    const double feedthroughFirst = rms(Coupling::FeedthroughFirst, {});
+    const double hsusFirst =
+        rms(Coupling::GaussSeidel, {"hsu1", "hsu2", "hsu3", "hsu4", "hsu5", "hsu6", "hull"});
+    const double hullFirst = rms(Coupling::GaussSeidel, {});
+    EXPECT_EQ(feedthroughFirst, hsusFirst);
+    EXPECT_NE(feedthroughFirst, hullFirst);
+}
+
 TEST_F(CosimVehicle, SweepReportsAFailedPointFinishesTheOthersAndIsThreadIndependent) {
     REQUIRE_VEHICLE_FMUS(dir);
     const auto ssd = readSsd(COSIM_TEST_RIDE_SSD, {*dir});

@@ -62,7 +62,7 @@ def cosim_x(exe: str, ssd: str, fmu_dir: str, step: float, stop: float, extrapol
     with tempfile.TemporaryDirectory(prefix="xcheck-osc-") as tmp:
         out = os.path.join(tmp, "out.csv")
         cmd = [exe, "simulate", ssd, "--fmu-dir", fmu_dir, "--stop-time", repr(stop), "--step",
-               repr(step), "--out", out, "--output-interval", repr(stop)]
+               repr(step), "--out", out, "--output-interval", repr(stop), "--coupling", "jacobi"]
         if not extrapolate:
             cmd.append("--no-extrapolation")
         r = subprocess.run(cmd, capture_output=True, text=True)

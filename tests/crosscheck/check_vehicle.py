@@ -45,8 +45,8 @@ def cosim_run(args, extrapolate: bool = True) -> dict:
             cmd += ["--set", s]
         if not extrapolate:
             cmd.append("--no-extrapolation")
-        if args.coupling != "jacobi":
-            cmd += ["--coupling", args.coupling]
+        # libcosim's comparison (held inputs) is Jacobi, as libcosim is
+        cmd += ["--coupling", args.coupling if extrapolate else "jacobi"]
         start = time.perf_counter()
         cpu0 = resource.getrusage(resource.RUSAGE_CHILDREN)
         r = subprocess.run(cmd, capture_output=True, text=True)
@@ -87,8 +87,14 @@ def main(argv=None) -> int:
     p.add_argument("--tolerance", type=float, default=0.01, help="relative, default 0.01")
     p.add_argument("--same-algorithm-tolerance", type=float, default=1e-6,
                    help="relative, between masters running the same algorithm (default 1e-6)")
-    p.add_argument("--coupling", choices=["jacobi", "gauss-seidel"], default="jacobi",
-                   help="for hsu-cosim and the FMPy loop (libcosim is always Jacobi)")
+    p.add_argument("--coupling", choices=["feedthrough-first", "jacobi", "gauss-seidel"],
+                   default="feedthrough-first",
+                   help="for hsu-cosim and the FMPy loop (libcosim is always Jacobi); "
+                        "feedthrough-first (hsu-cosim's default) is run by the FMPy loop as "
+                        "Gauss-Seidel with every component but the hull first, in .ssd order: the "
+                        "order hsu-cosim derives from the FMUs' ModelStructure (wheelForce and "
+                        "the controller's commands depend at once on their inputs, the hull's "
+                        "connected outputs are states)")
     p.add_argument("--check", choices=["fmpy", "libcosim", "both"], default="both")
     args = p.parse_args(argv)
     args.hsu = os.path.join(args.fmu_dir, "hsu.fmu")
@@ -120,7 +126,12 @@ def main(argv=None) -> int:
     ours = cosim_run(args, extrapolate=True)
     print(json.dumps(ours))
     if args.check in ("fmpy", "both"):
-        v = argparse.Namespace(**vars(args), order=None, no_extrapolation=False, init_passes=3,
+        fmpy_args = dict(vars(args))
+        order = None
+        if args.coupling == "feedthrough-first":
+            fmpy_args["coupling"] = "gauss-seidel"
+            order = ",".join([n for n in names if n != "hull"] + ["hull"])
+        v = argparse.Namespace(**fmpy_args, order=order, no_extrapolation=False, init_passes=3,
                                no_static=False)
         cpu0 = time.process_time()
         r = fmpy_vehicle.run(v)

@@ -33,7 +33,8 @@ def run_cosim(args) -> float:
     with tempfile.TemporaryDirectory() as tmp:
         out = os.path.join(tmp, "ride.csv")
         cmd = [args.cosim, "simulate", args.ssp, "--step", repr(args.step), "--stop-time",
-               repr(args.stop_time), "--no-equilibrium", "--no-extrapolation", "--out", out]
+               repr(args.stop_time), "--no-equilibrium", "--no-extrapolation", "--coupling", "jacobi",
+               "--out", out]
         run = subprocess.run(cmd, capture_output=True, text=True)
         if run.returncode != 0:
             raise RuntimeError(f"{' '.join(cmd)} failed:\n{run.stdout}\n{run.stderr}")

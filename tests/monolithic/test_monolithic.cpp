@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <optional>
@@ -102,8 +103,12 @@ void PrintTo(const Point& p, std::ostream* os) {
 class CosimAgainstMonolithic : public ::testing::TestWithParam<Point> {};
 
 // issue 7: the co-simulated weighted rms at the default communication step is within 0.5 % of
-// the monolithic one.
-TEST_P(CosimAgainstMonolithic, WeightedRmsWithinHalfAPercent) {
+// the monolithic one; issue 20: with the default feedthrough-first coupling within 0.2 %. The
+// errors measured on these 4 s sweeps: +0.005, +0.077, +0.045, +0.068 % (Jacobi, the old scheme:
+// +0.38 % on the bench's 10 s point, tools/bench/README.md "Coupling"); the bound leaves room for
+// other compilers and platforms.
+constexpr double kCosimTolerance = 2e-3;
+TEST_P(CosimAgainstMonolithic, WeightedRmsWithinTheCouplingTolerance) {
     const auto dir = vehicleFmuDir();
     if (!dir) {
         GTEST_SKIP() << "hsu.fmu and hull.fmu not built in " << MONOLITHIC_TEST_FMU_DIR;
@@ -126,7 +131,9 @@ TEST_P(CosimAgainstMonolithic, WeightedRmsWithinHalfAPercent) {
     const hsuco::RunResult m = runner.run(a, defaults);
     const double wkRms_m_s2 = m.metrics.at(static_cast<std::size_t>(hsuco::ride::Metric::WkRms));
     ASSERT_GT(reference, 0.05);
-    EXPECT_NEAR(wkRms_m_s2, reference, 5e-3 * reference)
+    std::printf("co-simulation vs monolithic at %g mm, %g m/s: %+.4f %%\n", p.orifice_mm,
+                p.groundVelocity_m_s, 100 * (wkRms_m_s2 / reference - 1.0));
+    EXPECT_NEAR(wkRms_m_s2, reference, kCosimTolerance * reference)
         << "co-simulation " << wkRms_m_s2 << " vs monolithic " << reference << " m/s2 at "
         << p.orifice_mm << " mm, " << p.groundVelocity_m_s << " m/s, step "
         << defaults.algorithm.step_s << " s";

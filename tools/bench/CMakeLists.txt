@@ -7,7 +7,7 @@ find_package(CLI11 CONFIG REQUIRED)
 # cosim (tools/cosim) and monolithic (tools/monolithic) are siblings configured after this
 # folder; target names resolve at generate time.
 
-add_executable(hsu-bench src/bench_main.cpp src/call_timer.cpp)
+add_executable(hsu-bench src/bench_main.cpp src/bench_coupling.cpp src/call_timer.cpp)
 target_link_libraries(hsu-bench PRIVATE hsuco monolithic CLI11::CLI11 fmt::fmt)
 target_compile_definitions(hsu-bench PRIVATE
     HSU_BENCH_FMU_DIR="${HSU_FMU_DIR}"

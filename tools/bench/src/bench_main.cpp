@@ -32,6 +32,7 @@
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
+#include "bench_coupling.hpp"
 #include "call_timer.hpp"
 #include "hsuco/ride/columns.hpp"
 #include "hsuco/ride/ride.hpp"
@@ -71,6 +72,7 @@ struct Options {
     std::vector<double> steps_ms = {0.25, 0.5, 1.0, 2.0, 4.0};
     bool skipPython = false;
     bool skipSweep = false;
+    bool couplingOnly = false;
 };
 
 // ---- one point, three ways ----
@@ -131,8 +133,17 @@ class Bench {
 
     void run() {
         printHeader();
+        if (o_.couplingOnly) {
+            reference_ = monolithicModel(o_.orifice_mm, o_.groundVelocity_m_s, o_.duration_s)
+                             .run()
+                             .wkRms_m_s2;
+            couplingTable();
+            printSummary();
+            return;
+        }
         accuracyAndSpeed();
         stepTable();
+        couplingTable();
         masterOverhead();
         threads();
         scaling();
@@ -275,6 +286,15 @@ class Bench {
             std::fflush(stdout);
         }
         std::printf("\n");
+    }
+
+    // issue 20 target 2: step x coupling scheme -> error vs reference, cost (bench_coupling.cpp)
+    void couplingTable() {
+        bench::CouplingBenchInput in{&structure_,           sink_,     o_.duration_s, o_.orifice_mm,
+                                     o_.groundVelocity_m_s, o_.repeat, reference_};
+        const bench::CouplingVerdict v = bench::couplingFrontier(in);
+        rows_.push_back(
+            {"coupling error at the default step", v.measured, v.absolute, v.target, v.met});
     }
 
     // share of wall time outside fmi2DoStep / fmi2SetReal / fmi2GetReal. Two instrumented
@@ -739,6 +759,8 @@ int main(int argc, char** argv) {
     app.add_option("--steps-ms", o.steps_ms, "communication steps of the step table, ms");
     app.add_flag("--skip-python", o.skipPython, "no FMPy / libcosim comparison");
     app.add_flag("--skip-sweep", o.skipSweep, "no 60-point sweep");
+    app.add_flag("--coupling-only", o.couplingOnly,
+                 "only the coupling frontier (step x scheme -> error, cost)");
     CLI11_PARSE(app, argc, argv);
     try {
         Bench(o).run();

@@ -110,8 +110,7 @@ int commandSimulate(const SimulateOptions& so, const Console& io) {
                                      toSeconds(interval), wall, outFile, unconnected));
     std::fputs(
         fmt::format("simulated {} s in {:.2f} s wall time ({} step {} s, {})\n", m.stopTime_s, wall,
-                    settings.algorithm.coupling == Coupling::Jacobi ? "Jacobi" : "Gauss-Seidel",
-                    settings.algorithm.step_s,
+                    toString(settings.algorithm.coupling), settings.algorithm.step_s,
                     settings.algorithm.extrapolateInputs ? "input extrapolation" : "inputs held")
             .c_str(),
         out);

@@ -134,8 +134,11 @@ void CommonOptions::add(CLI::App* app) {
                     "NAME=VALUE start value or parameter; NAME is COMPONENT.VARIABLE, or a "
                     "bare VARIABLE for every component that has it")
         ->take_all();
-    app->add_option("--coupling", coupling, "jacobi (default) or gauss-seidel")
-        ->check(CLI::IsMember({"jacobi", "gauss-seidel"}));
+    app->add_option("--coupling", coupling,
+                    "feedthrough-first (default: Gauss-Seidel, the components whose outputs "
+                    "depend at once on their inputs first), jacobi (the scheme before issue 20) "
+                    "or gauss-seidel (--order, default .ssd order)")
+        ->check(CLI::IsMember({"feedthrough-first", "jacobi", "gauss-seidel"}));
     app->add_option("--order", order,
                     "Gauss-Seidel order, comma-separated component names (default: .ssd order)")
         ->delimiter(',');
@@ -167,7 +170,7 @@ RunSettings CommonOptions::settings(std::size_t stepThreads) const {
     RunSettings s;
     s.algorithm.step_s = step_s.value_or(1e-3);
     s.stepGiven = step_s.has_value();
-    s.algorithm.coupling = coupling == "gauss-seidel" ? Coupling::GaussSeidel : Coupling::Jacobi;
+    s.algorithm.coupling = parseCoupling(coupling);
     s.algorithm.order = order;
     s.algorithm.extrapolateInputs = !noExtrapolation;
     s.algorithm.threads = stepThreads;
@@ -287,7 +290,7 @@ void writeFmusJson(JsonWriter& j, const SystemStructure& s, FmuCache& cache) {
 
 void writeAlgorithmJson(JsonWriter& j, const RunSettings& s) {
     j.key("step_s").value(s.algorithm.step_s);
-    j.key("coupling").value(s.algorithm.coupling == Coupling::Jacobi ? "jacobi" : "gauss-seidel");
+    j.key("coupling").value(std::string(toString(s.algorithm.coupling)));
     j.key("extrapolate_inputs").value(s.algorithm.extrapolateInputs);
     j.key("static_equilibrium").value(s.initialise);
 }
@@ -324,8 +327,7 @@ Journal::Fingerprint systemFingerprint(const fs::path& systemFile, const LoadedS
                         fmt::format("{} ({})", sha256File(c.resolvedSource), c.source));
     }
     fp.emplace_back("step_s", number(settings.algorithm.step_s));
-    fp.emplace_back("coupling",
-                    settings.algorithm.coupling == Coupling::Jacobi ? "jacobi" : "gauss-seidel");
+    fp.emplace_back("coupling", std::string(toString(settings.algorithm.coupling)));
     fp.emplace_back("order", fmt::format("{}", fmt::join(settings.algorithm.order, ",")));
     fp.emplace_back("extrapolate_inputs", settings.algorithm.extrapolateInputs ? "yes" : "no");
     fp.emplace_back("static_equilibrium", settings.initialise ? "yes" : "no");

@@ -1,8 +1,10 @@
 #include "hsuco/import/model_description.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <set>
+#include <sstream>
 #include <utility>
 
 #include <fmt/format.h>
@@ -322,6 +324,46 @@ void checkAliases(const std::vector<ScalarVariable>& variables, std::string_view
 }
 }  // namespace
 
+namespace {
+
+// <ModelStructure><Outputs><Unknown index="i" dependencies="j k"/>: 1-based indices into
+// <ModelVariables>; a bad index is an error naming the file and the output.
+void readOutputDependencies(const xmlNode* ms, std::vector<ScalarVariable>& variables,
+                            std::string_view source) {
+    const xmlNode* outputs = xml::child(ms, "Outputs");
+    if (outputs == nullptr) {
+        return;
+    }
+    auto index = [&](std::string_view text, std::string_view what) {
+        const auto i = xml::toInteger(text);
+        if (!i || *i < 1 || static_cast<std::size_t>(*i) > variables.size()) {
+            throw Error(
+                fmt::format("{}: <ModelStructure><Outputs>: {} '{}' is not an index of "
+                            "<ModelVariables> (1..{})",
+                            source, what, text, variables.size()));
+        }
+        return static_cast<std::size_t>(*i - 1);
+    };
+    for (const xmlNode* u = outputs->children; u != nullptr; u = u->next) {
+        if (xml::name(u) != "Unknown") {
+            continue;
+        }
+        ScalarVariable& out = variables[index(xml::attribute(u, "index").value_or(""), "index")];
+        const auto deps = xml::attribute(u, "dependencies");
+        if (!deps) {
+            continue;
+        }
+        std::vector<std::size_t> list;
+        std::istringstream words(*deps);
+        for (std::string w; words >> w;) {
+            list.push_back(index(w, fmt::format("a dependency of '{}'", out.name)));
+        }
+        out.dependencies = std::move(list);
+    }
+}
+
+}  // namespace
+
 ModelDescription parseModelDescription(std::string_view text, std::string_view sourceName) {
     const std::string source(sourceName);
     const xml::Document doc = xml::parse(text, source);
@@ -372,7 +414,18 @@ ModelDescription parseModelDescription(std::string_view text, std::string_view s
         md.variables.push_back(std::move(v));
     }
     checkAliases(md.variables, source);
+    if (const xmlNode* ms = xml::child(root, "ModelStructure")) {
+        readOutputDependencies(ms, md.variables, source);
+    }
     return md;
+}
+
+bool ModelDescription::hasDirectFeedthrough(const ScalarVariable& v) const {
+    if (!v.dependencies) {
+        return true;
+    }
+    return std::any_of(v.dependencies->begin(), v.dependencies->end(),
+                       [&](std::size_t i) { return variables[i].causality == Causality::Input; });
 }
 
 ModelDescription readModelDescription(const std::filesystem::path& file) {

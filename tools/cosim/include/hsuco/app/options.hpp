@@ -20,7 +20,7 @@ struct CommonOptions {
     std::optional<double> step_s;
     std::optional<double> stopTime_s;
     std::vector<std::string> sets;
-    std::string coupling = "jacobi";
+    std::string coupling = "feedthrough-first";
     std::vector<std::string> order;
     bool noExtrapolation = false;
     bool noEquilibrium = false;

@@ -32,6 +32,10 @@ struct ScalarVariable {
     std::string unit;
     std::string displayUnit;
     std::string description;
+    /// Outputs: <ModelStructure><Outputs><Unknown dependencies>, as indices into
+    /// ModelDescription::variables (0-based); nullopt when the attribute (or the output's
+    /// <Unknown>) is absent, which FMI 2.0 reads as "depends on every input".
+    std::optional<std::vector<std::size_t>> dependencies;
 };
 
 /// The <CoSimulation> element.
@@ -70,6 +74,9 @@ struct ModelDescription {
     const ScalarVariable& at(std::string_view name) const;
     /// The variable, checked for type, causality and (when `unit` is not null) unit; a mismatch
     /// throws hsuco::Error naming the file, the variable, what was expected and what was found.
+    /// True when output `v` depends at once on an input (direct feedthrough): its declared
+    /// dependencies name an input, or none are declared.
+    bool hasDirectFeedthrough(const ScalarVariable& v) const;
     const ScalarVariable& require(std::string_view name, VarType type,
                                   std::initializer_list<Causality> causalities,
                                   const char* unit = nullptr) const;

@@ -23,13 +23,24 @@
 namespace hsuco {
 
 enum class Coupling {
-    Jacobi,      ///< every component steps from the outputs at the start of the step, in parallel
-    GaussSeidel  ///< components step one after the other, each seeing the newest outputs
+    Jacobi,       ///< every component steps from the outputs at the start of the step, in parallel
+    GaussSeidel,  ///< components step one after the other, each seeing the newest outputs
+    /// Gauss-Seidel in the order of the declared direct feedthrough (the default, issue 20):
+    /// first the components with a connected output that depends at once on an input
+    /// (<ModelStructure> dependencies; the HSUs' wheelForce on wheelTravel), in .ssd order, then
+    /// the rest (the hull, whose connected outputs are states), which get the first ones'
+    /// outputs interpolated over the step instead of extrapolated.
+    FeedthroughFirst
 };
+
+/// The --coupling names: "feedthrough-first", "jacobi", "gauss-seidel".
+std::string_view toString(Coupling c);
+/// hsuco::Error naming the value and the choices when `name` is none of them.
+Coupling parseCoupling(std::string_view name);
 
 struct AlgorithmOptions {
     double step_s = 1e-3;  ///< communication step as given (s); step() is the master's
-    Coupling coupling = Coupling::Jacobi;
+    Coupling coupling = Coupling::FeedthroughFirst;
     /// Gauss-Seidel order (component names); empty: the order of the .ssd.
     std::vector<std::string> order;
     /// Pass the connected outputs' first derivatives (fmi2GetRealOutputDerivatives) to inputs
@@ -130,6 +141,7 @@ class System {
         fmi2ValueReference sourceVr, destinationVr;
         VarType type;
         bool extrapolate;  ///< Real, source order >= 1 and destination interpolates
+        bool feedthrough;  ///< the source output depends at once on an input of its component
     };
     struct Component {
         std::string name;
@@ -156,6 +168,7 @@ class System {
         std::vector<std::size_t> order;
     };
     StepPlan plan(const AlgorithmOptions& options) const;
+    std::vector<std::size_t> feedthroughOrder() const;
     void advance(const StepPlan& plan, Duration h, const AlgorithmOptions& options);
     void stepComponent(std::size_t component, TimePoint t, Duration h);
     void redoInHalves(std::size_t component, TimePoint t, Duration h);
