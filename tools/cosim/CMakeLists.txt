@@ -14,6 +14,7 @@ add_library(hsuco STATIC
     src/system/ssd.cpp
     src/system/thread_pool.cpp
     src/system/system.cpp
+    src/system/coupling.cpp
     src/system/discard.cpp
     src/system/run.cpp
     src/system/load.cpp
