@@ -55,7 +55,7 @@ void addSimulate(CLI::App& app, Commands& c) {
     cmd->add_option("--var", o.variables,
                     "COMPONENT.VARIABLE to record (repeatable; default: every output)");
     cmd->add_option("--step-threads", o.stepThreads,
-                    "threads for the parallel fmi2DoStep calls of Jacobi (default 1)");
+                    "threads for the parallel fmi2DoStep calls of --coupling jacobi (default 1)");
     o.common.add(cmd);
     c.simulateCmd = cmd;
 }

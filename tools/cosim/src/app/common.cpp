@@ -167,6 +167,12 @@ RunSettings CommonOptions::settings(std::size_t stepThreads) const {
             "--order is the Gauss-Seidel order: pass --coupling gauss-seidel with it (Jacobi "
             "steps every component from the same inputs, in no order)");
     }
+    if (stepThreads > 1 && coupling != "jacobi") {
+        throw Error(fmt::format(
+            "--step-threads {} runs the Jacobi fmi2DoStep calls in parallel: pass --coupling "
+            "jacobi with it ({} steps the components one after the other)",
+            stepThreads, coupling));
+    }
     RunSettings s;
     s.algorithm.step_s = step_s.value_or(1e-3);
     s.stepGiven = step_s.has_value();
