@@ -209,7 +209,8 @@ System::Link System::makeLink(const SsdConnection& k,
                 dv->valueReference,
                 sv->type,
                 sv->type == VarType::Real && smd.coSimulation.maxOutputDerivativeOrder >= 1 &&
-                    dmd.coSimulation.canInterpolateInputs};
+                    dmd.coSimulation.canInterpolateInputs,
+                smd.hasDirectFeedthrough(*sv)};
 }
 
 void System::resolveConnections() {
@@ -390,27 +391,6 @@ void System::exitInitialization(const AlgorithmOptions& options) {
     // settle the loop once more before the first step.
     propagate(2);
     exchangeAll(options.extrapolateInputs);
-}
-
-System::StepPlan System::plan(const AlgorithmOptions& options) const {
-    StepPlan p{options.step(), {}};
-    if (options.coupling == Coupling::GaussSeidel) {
-        const std::size_t n = components_.size();
-        if (options.order.empty()) {
-            for (std::size_t c = 0; c < n; ++c) {
-                p.order.push_back(c);
-            }
-        } else {
-            for (const auto& name : options.order) {
-                p.order.push_back(indexOf(name));
-            }
-            if (std::set<std::size_t>(p.order.begin(), p.order.end()).size() != n ||
-                p.order.size() != n) {
-                throw Error("Gauss-Seidel order must name every component exactly once");
-            }
-        }
-    }
-    return p;
 }
 
 void System::advance(const StepPlan& plan, Duration h, const AlgorithmOptions& options) {
