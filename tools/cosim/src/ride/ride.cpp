@@ -128,6 +128,9 @@ Study sweepStudy(const SystemStructure& structure, FmuCache& cache, std::vector<
     study.parameters = {orifice, velocity};
     const auto& set = plugin()->metrics();
     for (std::size_t k = 0; k < set.size(); ++k) {
+        if (!set[k].byDefault) {
+            continue;  // on request only (absorbed_power_w): the sweep's files stay as they were
+        }
         study.metrics.push_back({set[k].name, 0, std::nullopt, k, set[k].count});
     }
     return study;

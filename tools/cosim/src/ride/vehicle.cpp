@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 
 #include <fmt/format.h>
 
@@ -274,6 +275,10 @@ class VehicleSession final : public RunSession {
         if (const auto* v = md.find("driverVdv")) {
             m[index(Metric::Vdv)] = finite(kVdvColumn, *v, hull.getReal(v->valueReference));
         }
+        if (const auto* v = md.find("driverAbsorbedPower")) {
+            m[index(Metric::AbsorbedPower)] =
+                finite(kAbsorbedPowerColumn, *v, hull.getReal(v->valueReference));
+        }
         if (const auto* v = md.find("driverAcceleration")) {
             finite(kMaxAbsAccelColumn, *v, m[index(Metric::MaxAbsAccel)]);
         }
@@ -307,9 +312,13 @@ class VehiclePlugin final : public RunPlugin {
   public:
     const std::vector<MetricInfo>& metrics() const override {
         static const std::vector<MetricInfo> kSet = {
-            {kWkRmsColumn},       {kVdvColumn},
-            {kMaxAbsAccelColumn}, {kStopContactsColumn, 0.0, true},
-            {kLiftoffColumn},     {kCavitationColumn}};
+            {kWkRmsColumn},
+            {kVdvColumn},
+            {kMaxAbsAccelColumn},
+            {kStopContactsColumn, 0.0, true},
+            {kLiftoffColumn},
+            {kCavitationColumn},
+            {kAbsorbedPowerColumn, std::numeric_limits<double>::quiet_NaN(), false, false}};
         return kSet;
     }
     std::unique_ptr<RunSession> attach(System& system) const override {

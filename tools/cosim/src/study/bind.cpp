@@ -120,7 +120,9 @@ void bindMetrics(Study& study, const SystemStructure& structure, FmuCache& cache
                  const std::vector<MetricInfo>& metricSet) {
     if (study.metrics.empty()) {
         for (const auto& m : metricSet) {
-            study.metrics.push_back({m.name, 0, std::nullopt, std::nullopt, false});
+            if (m.byDefault) {
+                study.metrics.push_back({m.name, 0, std::nullopt, std::nullopt, false});
+            }
         }
     }
     std::vector<std::string> metricNames;

@@ -365,7 +365,9 @@ void bindOptimize(OptimizeSpec& spec, const SystemStructure& structure, FmuCache
                   const std::vector<MetricInfo>& metricSet) {
     if (spec.study.metrics.empty()) {  // no [metrics]: the plug-in's set, then ours
         for (const auto& m : metricSet) {
-            addMetric(spec.study, m.name, 0);
+            if (m.byDefault) {
+                addMetric(spec.study, m.name, 0);
+            }
         }
     }
     addMetric(spec.study, spec.objective, spec.objectiveLine);

@@ -17,9 +17,19 @@ inline constexpr const char* kMaxAbsAccelColumn = "max_abs_accel_m_s2";
 inline constexpr const char* kStopContactsColumn = "stop_contacts";
 inline constexpr const char* kLiftoffColumn = "liftoff_fraction";
 inline constexpr const char* kCavitationColumn = "cavitation_fraction";
+// Collected only on request ([metrics] collect, ride-limit): the hull's driverAbsorbedPower.
+inline constexpr const char* kAbsorbedPowerColumn = "absorbed_power_w";
 
 /// Indices into RunResult::metrics (the order above).
-enum class Metric : std::size_t { WkRms, Vdv, MaxAbsAccel, StopContacts, Liftoff, Cavitation };
+enum class Metric : std::size_t {
+    WkRms,
+    Vdv,
+    MaxAbsAccel,
+    StopContacts,
+    Liftoff,
+    Cavitation,
+    AbsorbedPower
+};
 
 // The variables the sweep preset sets (every component that has them).
 inline constexpr const char* kPreOrificeVariable = "preOrificeDiameter";

@@ -30,7 +30,8 @@ inline constexpr double kDefaultGravity_m_s2 = 9.81;
 double solveStaticEquilibrium(System& system, const VehicleLayout& layout,
                               double gravity_m_s2 = kDefaultGravity_m_s2);
 
-/// The vehicle's RunPlugin: metrics() are the six columns of columns.hpp.
+/// The vehicle's RunPlugin: metrics() are the columns of columns.hpp (the six of sweep.csv,
+/// then absorbed_power_w, collected on request).
 std::shared_ptr<const RunPlugin> vehiclePlugin();
 
 }  // namespace hsuco::ride

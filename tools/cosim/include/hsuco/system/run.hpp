@@ -40,6 +40,9 @@ struct MetricInfo {
     std::string name;
     double initial = std::numeric_limits<double>::quiet_NaN();
     bool count = false;
+    /// In the set a study without [metrics] (and the sweep preset) collects; false: only on
+    /// request, so adding a metric does not change the default files.
+    bool byDefault = true;
 };
 
 /// What one run measured, as numbers.
