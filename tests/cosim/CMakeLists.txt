@@ -38,6 +38,14 @@ target_link_libraries(cosim_test_analytic PRIVATE fmi2_api)
 set_target_properties(cosim_test_analytic PROPERTIES PREFIX "" OUTPUT_NAME analytic
     LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/fmu_bin/cosim_test_analytic
     CXX_VISIBILITY_PRESET hidden)
+# The linear ride model of the ride-limit tests (fmus/linear_ride.cpp): vehicle_core's road
+# and absorbed-power meter on a mass-spring-damper.
+add_library(cosim_test_linear_ride MODULE fmus/linear_ride.cpp)
+target_include_directories(cosim_test_linear_ride PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/fmus)
+target_link_libraries(cosim_test_linear_ride PRIVATE fmi2_api vehicle::core)
+set_target_properties(cosim_test_linear_ride PROPERTIES PREFIX "" OUTPUT_NAME linear_ride
+    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/fmu_bin/cosim_test_linear_ride
+    CXX_VISIBILITY_PRESET hidden)
 # Hostile masses (fmus/hostile.cpp): NaN outputs with fmi2OK; an ELF constructor (info test).
 cosim_test_fmu_from(cosim_test_nan mass fmus/hostile.cpp TEST_FMU_MASS HOSTILE_NAN_OUTPUT
     "TEST_FMU_GUID=\"{6d1f4a0c-mass-0001}\"")
@@ -61,12 +69,13 @@ add_executable(cosim_tests
     test_importer.cpp
     test_hostile.cpp
     test_isolation.cpp
+    test_ride_limit.cpp
 )
 target_link_libraries(cosim_tests PRIVATE hsuco PkgConfig::COSIM_TEST_LIBZIP LibXml2::LibXml2
     GTest::gtest_main)
 add_dependencies(cosim_tests cosim_test_mass cosim_test_coupler cosim_test_nodostep
     cosim_test_hang cosim_test_analytic cosim_test_cases cosim_test_nan cosim_test_constructor
-    cosim_test_crashing hsu-cosim)
+    cosim_test_crashing cosim_test_linear_ride hsu-cosim)
 # mpirun for the MPI tests (skipped, not passed, when hsu-cosim has no MPI).
 set(cosim_test_mpiexec "")
 if(HSU_COSIM_MPI AND MPIEXEC_EXECUTABLE)
@@ -82,6 +91,7 @@ target_compile_definitions(cosim_tests PRIVATE
     COSIM_TEST_NAN_SO="$<TARGET_FILE:cosim_test_nan>"
     COSIM_TEST_CONSTRUCTOR_SO="$<TARGET_FILE:cosim_test_constructor>"
     COSIM_TEST_CRASHING_SO="$<TARGET_FILE:cosim_test_crashing>"
+    COSIM_TEST_LINEAR_RIDE_SO="$<TARGET_FILE:cosim_test_linear_ride>"
     COSIM_TEST_HSU_COSIM="$<TARGET_FILE:hsu-cosim>"
     COSIM_TEST_MPIEXEC="${cosim_test_mpiexec}"
     COSIM_TEST_FMU_DIR="${HSU_FMU_DIR}"

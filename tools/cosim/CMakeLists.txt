@@ -30,10 +30,13 @@ add_library(hsuco STATIC
     src/study/optimize_read.cpp
     src/study/optimize.cpp
     src/study/optimize_report.cpp
+    src/study/root.cpp
     src/ride/vehicle.cpp
     src/ride/sweep.cpp
     src/ride/ride.cpp
     src/ride/terrain.cpp
+    src/ride/ride_limit.cpp
+    src/ride/ride_limit_report.cpp
 )
 target_include_directories(hsuco PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(hsuco
@@ -79,6 +82,7 @@ target_sources(hsuco PRIVATE
     src/app/command_study.cpp
     src/app/command_terrain.cpp
     src/app/command_optimize.cpp
+    src/app/command_ride_limit.cpp
     src/app/cli.cpp)
 target_link_libraries(hsuco PRIVATE CLI11::CLI11)
 target_compile_definitions(hsuco PRIVATE
@@ -107,6 +111,8 @@ configure_file(${CMAKE_CURRENT_SOURCE_DIR}/../plots/ride_sweep.py
     ${CMAKE_CURRENT_BINARY_DIR}/ride_sweep.py COPYONLY)
 configure_file(${CMAKE_CURRENT_SOURCE_DIR}/../plots/terrain_psd.py
     ${CMAKE_CURRENT_BINARY_DIR}/terrain_psd.py COPYONLY)
+configure_file(${CMAKE_CURRENT_SOURCE_DIR}/../plots/ride_limit.py
+    ${CMAKE_CURRENT_BINARY_DIR}/ride_limit.py COPYONLY)
 # The optimisation studies (the optimize command's default: optimize_sine_03.toml) and their
 # figure's script, beside ride_sweep.toml / ride_sweep.py.
 set(hsu_cosim_optimize_studies optimize_sine_03.toml optimize_paper.toml optimize_terrain.toml)
@@ -127,6 +133,7 @@ install(FILES studies/ride_sweep.toml DESTINATION ${HSU_INSTALL_DATADIR}/studies
     COMPONENT runtime)
 install(PROGRAMS ${CMAKE_CURRENT_SOURCE_DIR}/../plots/ride_sweep.py
     ${CMAKE_CURRENT_SOURCE_DIR}/../plots/terrain_psd.py
+    ${CMAKE_CURRENT_SOURCE_DIR}/../plots/ride_limit.py
     DESTINATION ${HSU_INSTALL_DATADIR}/plots COMPONENT runtime)
 
 # An SSP archive of a system: SSD as SystemStructure.ssd plus the FMUs of the given targets in

@@ -13,6 +13,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "hsuco/app/command_ride_limit.hpp"
 #include "hsuco/app/command_terrain.hpp"
 #include "hsuco/app/common.hpp"
 #include "hsuco/app/options.hpp"
@@ -31,12 +32,14 @@ struct Commands {
     StudyOptions study;
     TerrainOptions terrain;
     OptimizeOptions optimize;
+    RideLimitOptions rideLimit;
     CLI::App* infoCmd = nullptr;
     CLI::App* terrainCmd = nullptr;
     CLI::App* simulateCmd = nullptr;
     CLI::App* sweepCmd = nullptr;
     CLI::App* studyCmd = nullptr;
     CLI::App* optimizeCmd = nullptr;
+    CLI::App* rideLimitCmd = nullptr;
 };
 
 void addInfo(CLI::App& app, Commands& c) {
@@ -181,6 +184,7 @@ int runCli(int argc, char** argv, std::FILE* out, std::FILE* err) {
     addStudy(app, c);
     c.terrainCmd = addTerrainCommand(app, c.terrain);
     addOptimize(app, c);
+    c.rideLimitCmd = addRideLimitCommand(app, c.rideLimit);
     if (const std::string unknown = unknownCommand(app, argc, argv); !unknown.empty()) {
         std::fputs(fmt::format("hsu-cosim: error: {}\n", unknown).c_str(), err);
         return 64;
@@ -205,6 +209,13 @@ int runCli(int argc, char** argv, std::FILE* out, std::FILE* err) {
         }
         if (*c.terrainCmd) {
             return commandTerrain(c.terrain, io);
+        }
+        if (*c.rideLimitCmd) {
+            if (std::getenv("OMPI_COMM_WORLD_SIZE") != nullptr ||
+                std::getenv("PMI_SIZE") != nullptr) {
+                throw Error("ride-limit runs on the threads of one process; run it without mpirun");
+            }
+            return commandRideLimit(c.rideLimit, io);
         }
         if (*c.sweepCmd || *c.studyCmd || *c.optimizeCmd) {
             return runStudyCommand(c, io);

@@ -8,7 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "hsuco/ride/terrain.hpp"  // the terrain command
+#include "hsuco/ride/ride_limit.hpp"  // the ride-limit command
+#include "hsuco/ride/terrain.hpp"     // the terrain command
 #include "hsuco/study/study.hpp"
 #include "hsuco/study/table.hpp"
 #include "hsuco/study/writers.hpp"

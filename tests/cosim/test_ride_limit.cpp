@@ -1,0 +1,361 @@
+// hsu-cosim ride-limit: the Illinois search and the Student-t interval against known answers;
+// a linear ride model (test FMU fmus/linear_ride.cpp) against the semi-analytic limit speed
+// (road spectrum x frequency response x absorbed-power gain, written out here from the transfer
+// functions, independent of vehicle_core's filter code); 1 and 2 threads identical; bad input
+// named; on the vehicle: the limit speed falls as the roughness rises.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <complex>
+#include <map>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "hsuco/import/error.hpp"
+#include "hsuco/study/root.hpp"
+#include "test_support.hpp"
+
+namespace hsuco::test {
+namespace {
+
+// ---- the root finder and the interval ----
+
+TEST(CosimRideLimitSearch, IllinoisFindsKnownRootsInFewSteps) {
+    struct Case {
+        double (*f)(double);
+        double a, b, root;
+    };
+    const Case cases[] = {
+        {[](double x) { return x * x * x - 2.0 * x - 5.0; }, 2.0, 3.0, 2.0945514815423265},
+        {[](double x) { return std::exp(x) - 6.0; }, 0.0, 5.0, std::log(6.0)},
+        {[](double x) { return 6.0 - 0.4 * x; }, 2.0, 25.0, 15.0},        // decreasing
+        {[](double x) { return std::sqrt(x) - 3.0; }, 1.0, 100.0, 9.0}};  // strongly curved
+    for (const auto& c : cases) {
+        IllinoisSearch s(c.a, c.f(c.a), c.b, c.f(c.b), 1e-12, 1e-12);
+        int steps = 0;
+        while (!s.converged() && steps < 60) {
+            s.update(c.f(s.next()));
+            ++steps;
+        }
+        EXPECT_TRUE(s.converged());
+        EXPECT_NEAR(s.root(), c.root, 1e-9) << c.a << " " << c.b;
+        EXPECT_LE(steps, 15) << "Illinois converges superlinearly; plain regula falsi on "
+                                "sqrt(x) - 3 needs far more steps";
+        EXPECT_GE(s.root(), c.a);
+        EXPECT_LE(s.root(), c.b);
+    }
+    EXPECT_THROW(IllinoisSearch(0.0, 1.0, 1.0, 2.0, 1e-3, 1e-3), Error);  // no sign change
+}
+
+TEST(CosimRideLimitSearch, StudentTQuantilesAndTheInterval) {
+    // Published t(0.975) values (any table): 1, 2, 10, 30 degrees of freedom; 60 and 120 are
+    // beyond the table, from the expansion (tables: 2.000, 1.980).
+    EXPECT_DOUBLE_EQ(studentT975(1), 12.706);
+    EXPECT_DOUBLE_EQ(studentT975(2), 4.303);
+    EXPECT_DOUBLE_EQ(studentT975(10), 2.228);
+    EXPECT_DOUBLE_EQ(studentT975(30), 2.042);
+    EXPECT_NEAR(studentT975(60), 2.000, 1e-3);
+    EXPECT_NEAR(studentT975(120), 1.980, 1e-3);
+    // {1, 2, 3}: mean 2, s = 1, half width 4.303 / sqrt(3).
+    const MeanInterval m = meanInterval({1.0, 2.0, 3.0});
+    EXPECT_DOUBLE_EQ(m.mean, 2.0);
+    EXPECT_NEAR(m.high - m.mean, 4.303 / std::sqrt(3.0), 1e-12);
+    EXPECT_NEAR(m.mean - m.low, 4.303 / std::sqrt(3.0), 1e-12);
+    const MeanInterval one = meanInterval({5.0});
+    EXPECT_DOUBLE_EQ(one.mean, 5.0);
+    EXPECT_TRUE(std::isnan(one.low) && std::isnan(one.high));
+}
+
+// ---- the linear ride model ----
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kNaturalFrequency_Hz = 1.2, kDampingAt3mm = 0.3;
+constexpr double kLength_m = 40.0, kBandLow = 0.1, kBandHigh = 2.0;
+
+// Mean absorbed power of the linear model at speed U on a road of rms `rms_m` over its band:
+// the harmonics n_k = k/L carry A_k²/2 = ∫ Gd over bin k ∩ band (Gd ∝ n⁻², so ∫ = C·(1/a − 1/b)),
+// scaled to rms²; each passes the base-to-mass acceleration response ω²-weighted transmissibility
+// and the absorbed-power filter H(s) = 14.5·s·(s + 44)/((s + 63)(s² + 24·s + 750)) (input ft/s²,
+// vehicle_core/README.md "Absorbed power"), typed here from the formula.
+double semiAnalyticPower(double speed_m_s, double rms_m, double orifice_mm) {
+    const double wn = 2.0 * kPi * kNaturalFrequency_Hz;
+    const double zeta = kDampingAt3mm * (3.0 / orifice_mm) * (3.0 / orifice_mm);
+    std::vector<double> var;
+    std::vector<double> n;
+    for (int k = 1; k <= static_cast<int>(kBandHigh * kLength_m) + 1; ++k) {
+        const double nk = k / kLength_m;
+        const double lo = std::max(nk - 0.5 / kLength_m, kBandLow);
+        const double hi = std::min(nk + 0.5 / kLength_m, kBandHigh);
+        if (hi > lo) {
+            var.push_back(1.0 / lo - 1.0 / hi);
+            n.push_back(nk);
+        }
+    }
+    double total = 0.0;
+    for (const double v : var) {
+        total += v;
+    }
+    double power = 0.0;
+    for (std::size_t i = 0; i < n.size(); ++i) {
+        const double w = 2.0 * kPi * n[i] * speed_m_s;
+        const std::complex<double> s(0.0, w);
+        const std::complex<double> accel =
+            -w * w * (wn * wn + 2.0 * zeta * wn * s) / (wn * wn + 2.0 * zeta * wn * s + s * s);
+        const std::complex<double> h =
+            14.5 * s * (s + 44.0) / ((s + 63.0) * (s * s + 24.0 * s + 750.0)) / 0.3048;
+        power += var[i] / total * rms_m * rms_m * std::norm(accel) * std::norm(h);
+    }
+    return power;
+}
+
+// The speed where semiAnalyticPower = limit, by bisection (it rises with speed here).
+double semiAnalyticLimitSpeed(double rms_m, double orifice_mm, double limit_W) {
+    double a = 0.5, b = 60.0;
+    for (int i = 0; i < 100; ++i) {
+        const double m = 0.5 * (a + b);
+        (semiAnalyticPower(m, rms_m, orifice_mm) < limit_W ? a : b) = m;
+    }
+    return 0.5 * (a + b);
+}
+
+std::string linearRideXml() {
+    struct Var {
+        const char* name;
+        int vr;
+        const char* start;
+    };
+    const Var params[] = {{"terrainMode", 0, "3"},         {"terrainRoughness", 1, "256e-6"},
+                          {"terrainRmsElevation", 2, "0"}, {"terrainSeed", 3, "1"},
+                          {"vehicleSpeed", 4, "10"},       {"preOrificeDiameter", 5, "0.003"},
+                          {"rmsStartTime", 6, "4"},        {"naturalFrequency", 7, "1.2"},
+                          {"dampingRatioAt3mm", 8, "0.3"}};
+    std::string vars;
+    for (const auto& p : params) {
+        vars += fmt::format(
+            "    <ScalarVariable name=\"{}\" valueReference=\"{}\" causality=\"parameter\" "
+            "variability=\"fixed\"><Real start=\"{}\"/></ScalarVariable>\n",
+            p.name, p.vr, p.start);
+    }
+    const Var outputs[] = {{"driverAbsorbedPower", 9, ""},
+                           {"driverWeightedRms", 10, ""},
+                           {"driverVdv", 11, ""},
+                           {"driverAcceleration", 12, ""}};
+    for (const auto& o : outputs) {
+        vars += fmt::format(
+            "    <ScalarVariable name=\"{}\" valueReference=\"{}\" causality=\"output\" "
+            "variability=\"continuous\" initial=\"calculated\"><Real/></ScalarVariable>\n",
+            o.name, o.vr);
+    }
+    return "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+           "<fmiModelDescription fmiVersion=\"2.0\" modelName=\"linear_ride\" "
+           "guid=\"{6d1f4a0c-linear-ride-0001}\" generationTool=\"cosim tests\">\n"
+           "  <CoSimulation modelIdentifier=\"linear_ride\" "
+           "canHandleVariableCommunicationStepSize=\"true\"/>\n"
+           "  <DefaultExperiment startTime=\"0\" stopTime=\"44\" stepSize=\"0.001\"/>\n"
+           "  <ModelVariables>\n" +
+           vars + "  </ModelVariables>\n  <ModelStructure/>\n</fmiModelDescription>\n";
+}
+
+const char* kLinearSsd = R"(<?xml version="1.0" encoding="UTF-8"?>
+<ssd:SystemStructureDescription version="1.0" name="linear-ride"
+    xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription">
+  <ssd:System name="linear-ride">
+    <ssd:Elements>
+      <ssd:Component name="car" source="linear_ride.fmu"/>
+    </ssd:Elements>
+  </ssd:System>
+  <ssd:DefaultExperiment startTime="0" stopTime="44"/>
+</ssd:SystemStructureDescription>
+)";
+
+// ride-limit.csv as rows of named cells.
+std::vector<std::map<std::string, std::string>> readCsv(const std::string& text) {
+    std::istringstream in(text);
+    std::string line;
+    std::getline(in, line);
+    std::vector<std::string> header;
+    std::stringstream h(line);
+    for (std::string c; std::getline(h, c, ',');) {
+        header.push_back(c);
+    }
+    std::vector<std::map<std::string, std::string>> rows;
+    while (std::getline(in, line)) {
+        std::map<std::string, std::string> row;
+        std::stringstream r(line);
+        std::size_t i = 0;
+        for (std::string c; i < header.size() && std::getline(r, c, ',');) {
+            row[header[i++]] = c;
+        }
+        rows.push_back(row);
+    }
+    return rows;
+}
+
+class CosimRideLimit : public ::testing::Test {
+  protected:
+    void SetUp() override {
+        box_ = std::make_unique<Sandbox>("ride-limit");
+        writeZip(
+            box_->in("linear_ride.fmu"),
+            {{"modelDescription.xml", linearRideXml(), std::nullopt},
+             {"binaries/linux64/linear_ride.so", readAll(COSIM_TEST_LINEAR_RIDE_SO), 0100755u}});
+        writeText(box_->in("linear.ssd"), kLinearSsd);
+    }
+    // hsu-cosim ride-limit SYSTEM --out OUT ARGS; stdout+stderr in *log.
+    int rideLimit(const std::string& system, const std::string& out, const std::string& args,
+                  std::string* log = nullptr) const {
+        const fs::path logFile = box_->root() / (out + ".log");
+        return shellLogged(quote(COSIM_TEST_HSU_COSIM) + " ride-limit " + system +
+                               " --no-plot --out " + quote((box_->root() / out).string()) + " " +
+                               args + " > " + quote(logFile.string()) + " 2>&1",
+                           logFile, log);
+    }
+    static int shellLogged(const std::string& command, const fs::path& logFile, std::string* log) {
+        const int status = shell(command);
+        if (log != nullptr) {
+            *log = readAll(logFile);
+        }
+        return status;
+    }
+    std::string linear() const { return quote(box_->in("linear.ssd").string()); }
+    std::string read(const std::string& f) const { return readAll(box_->root() / f); }
+    std::unique_ptr<Sandbox> box_;
+};
+
+TEST_F(CosimRideLimit, LinearModelMeetsTheSemiAnalyticLimitSpeed) {
+    std::string log;
+    ASSERT_EQ(rideLimit(linear(), "lin",
+                        "--rms-elevation 0.02 --orifice-mm 3,4 --seeds 2 --threads 2", &log),
+              0)
+        << log;
+    // Measured: +0.17 % (3 mm) and -1.05 % (4 mm, near the top speed); the bound 3 % covers the
+    // finite record (the harmonics' cross terms over a non-integer number of 40 m periods) and
+    // the two seeds.
+    const auto rows = readCsv(read("lin/ride-limit.csv"));
+    ASSERT_EQ(rows.size(), 2u);
+    for (const auto& row : rows) {
+        const double d = std::stod(row.at("pre_orifice_mm"));
+        const double expected = semiAnalyticLimitSpeed(0.02, d, 6.0);
+        const double got = std::stod(row.at("limit_speed_m_s"));
+        EXPECT_EQ(row.at("status"), "ok");
+        EXPECT_NEAR(got, expected, 0.03 * expected) << "orifice " << d << " mm\n" << log;
+        EXPECT_NEAR(std::stod(row.at("absorbed_power_w")), 6.0, 0.05);
+        EXPECT_LE(std::stod(row.at("limit_speed_low_m_s")), got);
+        EXPECT_GE(std::stod(row.at("limit_speed_high_m_s")), got);
+        std::printf("orifice %g mm: limit speed %.4f m/s, semi-analytic %.4f m/s (%+.2f %%)\n", d,
+                    got, expected, 100.0 * (got / expected - 1.0));
+    }
+}
+
+TEST_F(CosimRideLimit, OneAndTwoThreadsWriteIdenticalFiles) {
+    const std::string args = "--rms-elevation 0.015,0.02 --orifice-mm 3 --seeds 2 --stop-time 14";
+    std::string log;
+    ASSERT_EQ(rideLimit(linear(), "t1", args + " --threads 1", &log), 0) << log;
+    ASSERT_EQ(rideLimit(linear(), "t2", args + " --threads 2", &log), 0) << log;
+    EXPECT_EQ(read("t1/ride-limit.csv"), read("t2/ride-limit.csv"));
+    EXPECT_EQ(read("t1/ride-limit.json"), read("t2/ride-limit.json"));
+    // common random numbers: both roughness rows searched with seeds 1 and 2
+    const std::string json = read("t1/ride-limit.json");
+    for (const char* seed : {"\"seed\": 1,", "\"seed\": 2,"}) {
+        std::size_t count = 0;
+        for (auto at = json.find(seed); at != std::string::npos; at = json.find(seed, at + 1)) {
+            ++count;
+        }
+        EXPECT_EQ(count, 2u) << seed << "\n" << json;
+    }
+}
+
+TEST_F(CosimRideLimit, NoBracketIsAStatusAndTheOthersFinish) {
+    std::string log;
+    // 3 mm: below 6 W at 12 m/s; at 0.02 m with 2 mm (stiffer damping) above it.
+    EXPECT_EQ(rideLimit(linear(), "nb",
+                        "--rms-elevation 0.005,0.02 --orifice-mm 3 --seeds 1 --speed-max 12 "
+                        "--stop-time 14",
+                        &log),
+              2)
+        << log;
+    const auto rows = readCsv(read("nb/ride-limit.csv"));
+    ASSERT_EQ(rows.size(), 2u);
+    EXPECT_NE(rows[0].at("status").find("below the limit at the top speed"), std::string::npos)
+        << rows[0].at("status");
+    EXPECT_EQ(rows[0].at("limit_speed_m_s"), "");
+    EXPECT_EQ(rows[1].at("status"), "ok");
+}
+
+TEST_F(CosimRideLimit, BadInputIsNamed) {
+    const struct {
+        std::string args, message;
+    } cases[] = {
+        {"--iso-class Q", "--iso-class: 'Q'"},
+        {"--rms-elevation=-0.1", "--rms-elevation: -0.1 m is not in (0, 10] m"},
+        {"--rms-elevation 0.01 --seeds 0", "--seeds: 0 is not a number of seeds"},
+        {"--rms-elevation 0.01 --first-seed -1", "seed -1 is outside 0 ... 2147483647"},
+        {"--rms-elevation 0.01 --first-seed 2147483647 --seeds 2", "seed 2147483648 is outside"},
+        {"--iso-class ,", "--iso-class: ''"},
+        {"--rms-elevation 0.01 --power-limit 0", "--power-limit: 0 W"},
+        {"--rms-elevation 0.01 --speed-min 5 --speed-max 4", "--speed-max: 4 m/s must be above"},
+    };
+    for (const auto& c : cases) {
+        std::string log;
+        EXPECT_EQ(rideLimit(linear(), "bad", c.args, &log), 1) << c.args << "\n" << log;
+        EXPECT_NE(log.find(c.message), std::string::npos) << c.args << "\n" << log;
+    }
+}
+
+TEST_F(CosimRideLimit, VehicleLimitSpeedFallsAsRoughnessRises) {
+    std::string log;
+    // Short runs (8 s, one seed, a coarse tolerance): the trend, not the numbers of the note
+    // (measured 14.4 and 5.1 m/s; about 13 runs, 18 CPU-s).
+    ASSERT_EQ(
+        rideLimit(quote(COSIM_TEST_RIDE_SSD) + " --fmu-dir " + quote(COSIM_TEST_FMU_DIR), "veh",
+                  "--rms-elevation 0.1,0.2 --orifice-mm 3 --seeds 1 --stop-time 8 "
+                  "--speed-tolerance 0.5 --threads 2",
+                  &log),
+        0)
+        << log;
+    const auto rows = readCsv(read("veh/ride-limit.csv"));
+    ASSERT_EQ(rows.size(), 2u) << log;
+    const double smooth = std::stod(rows[0].at("limit_speed_m_s"));
+    const double rough = std::stod(rows[1].at("limit_speed_m_s"));
+    EXPECT_GT(smooth, rough * 1.2) << log;
+    std::printf("vehicle, 3 mm: limit speed %.3f m/s at 0.1 m rms, %.3f m/s at 0.2 m\n", smooth,
+                rough);
+}
+
+// absorbed_power_w: a study metric on request (the default sweep's files, without it, are
+// CosimDefaultSweepByteIdentical's).
+TEST_F(CosimRideLimit, AbsorbedPowerIsAStudyMetricOnRequest) {
+    writeText(box_->in("ap.toml"), fmt::format(R"([study]
+name = "absorbed"
+system = "{}"
+
+[[parameter]]
+variable = "hull.terrainSeed"
+values = [1]
+
+[set]
+terrainMode = 3
+terrainRmsElevation = 0.1
+vehicleSpeed = 10.0
+sweepDuration = 2.0
+
+[metrics]
+collect = ["wk_rms_m_s2", "absorbed_power_w"]
+)",
+                                               COSIM_TEST_RIDE_SSD));
+    const int status =
+        shell(quote(COSIM_TEST_HSU_COSIM) + " study " + quote(box_->in("ap.toml").string()) +
+              " --no-plot --threads 1 --fmu-dir " + quote(COSIM_TEST_FMU_DIR) + " --out " +
+              quote((box_->root() / "ap").string()) + " > " +
+              quote((box_->root() / "ap.log").string()) + " 2>&1");
+    ASSERT_EQ(status, 0) << read("ap.log");
+    const auto rows = readCsv(read("ap/sweep.csv"));
+    ASSERT_EQ(rows.size(), 1u);
+    ASSERT_TRUE(rows[0].count("absorbed_power_w")) << read("ap/sweep.csv");
+    const double p = std::stod(rows[0].at("absorbed_power_w"));
+    EXPECT_TRUE(std::isfinite(p) && p > 0.0) << read("ap/sweep.csv");
+}
+
+}  // namespace
+}  // namespace hsuco::test
