@@ -124,40 +124,13 @@ Model* model(fmi2Component c) {
 
 }  // namespace
 
+#define SIMPLE_FMU_GUID LINEAR_RIDE_GUID
+#include "fmi2_simple_model.hpp"
+
 extern "C" {
 
-const char* fmi2GetTypesPlatform(void) {
-    return fmi2TypesPlatform;
-}
-const char* fmi2GetVersion(void) {
-    return fmi2Version;
-}
-fmi2Status fmi2SetDebugLogging(fmi2Component, fmi2Boolean, size_t, const fmi2String[]) {
-    return fmi2OK;
-}
-fmi2Component fmi2Instantiate(fmi2String, fmi2Type type, fmi2String guid, fmi2String,
-                              const fmi2CallbackFunctions*, fmi2Boolean, fmi2Boolean) {
-    if (type != fmi2CoSimulation || guid == nullptr || std::strcmp(guid, LINEAR_RIDE_GUID) != 0) {
-        return nullptr;
-    }
-    return new (std::nothrow) Model;
-}
-void fmi2FreeInstance(fmi2Component c) {
-    delete model(c);
-}
-fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean, fmi2Real, fmi2Real start, fmi2Boolean,
-                               fmi2Real) {
-    model(c)->time = start;
-    return fmi2OK;
-}
-fmi2Status fmi2EnterInitializationMode(fmi2Component) {
-    return fmi2OK;
-}
 fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
     return model(c)->start() ? fmi2OK : fmi2Error;
-}
-fmi2Status fmi2Terminate(fmi2Component) {
-    return fmi2OK;
 }
 fmi2Status fmi2Reset(fmi2Component c) {
     model(c)->~Model();
@@ -193,13 +166,6 @@ fmi2Status fmi2GetRealOutputDerivatives(fmi2Component, const fmi2ValueReference[
 }
 fmi2Status fmi2DoStep(fmi2Component c, fmi2Real, fmi2Real h, fmi2Boolean) {
     model(c)->step(h);
-    return fmi2OK;
-}
-fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind s, fmi2Real* value) {
-    if (s != fmi2LastSuccessfulTime) {
-        return fmi2Discard;
-    }
-    *value = model(c)->time;
     return fmi2OK;
 }
 
