@@ -35,6 +35,7 @@ sys.path.insert(0, str(HERE))
 
 from paperlib import claims as C  # noqa: E402
 from paperlib import figures, semiactive, vehicle  # noqa: E402
+import random_terrain  # noqa: E402  (tools/paper/random_terrain.py, issue 17)
 from paperlib.rig import FmuError, HsuFmu  # noqa: E402
 from paperlib.vehicle import SweepError  # noqa: E402
 
@@ -120,6 +121,10 @@ def parse_args(argv):
                     help="also the semi-active vehicle (issue 19): run the study (default "
                          "tools/cosim/studies/semiactive.toml, 24 points of 60 s) and compare it "
                          "with the Fig. 15 optima in a 'beyond the paper' section")
+    ap.add_argument("--random-terrain", action="store_true",
+                    help="also Fig. 15's question on ISO 8608 random terrain and the 6 W ride-limit "
+                         "chart for 2, 3, 4 mm (issue 17; random_terrain.py, about 20-40 min on 2 cores)")
+    random_terrain.add_settings_args(ap)
     ap.add_argument("--strict", action="store_true", help="exit 1 when a claim does not hold")
     ap.add_argument("--reuse", action="store_true",
                     help="reuse sweeps already in OUT/cache with the same grid, settings and FMUs")
@@ -482,6 +487,8 @@ def main(argv=None) -> int:
             except SweepError as exc:
                 print(f"reproduce: {exc}", file=sys.stderr)
                 return 3
+        if args.random_terrain:
+            sections += random_terrain_section(args)
     else:
         sections += ["## Fig. 15", "", "**Not run** (`--no-vehicle`).", ""]
 
@@ -533,6 +540,17 @@ def semiactive_section(args, main_sweep) -> list[str]:
     note = (f"Semi-active: `hsu-cosim study {args.semiactive.name}` ({len(semi)} points); passive: "
             "the Fig. 15 grid above.")
     return semiactive.section(rows, "fig_semiactive.png", note)
+
+
+def random_terrain_section(args) -> list[str]:
+    """Issue 17: random terrain, absorbed power and the ride-limited speed (random_terrain.py;
+    cached in OUT/cache/random_terrain with --reuse)."""
+    try:
+        lines, _ = random_terrain.run_section(args.cosim, args.fmu_dir, args.out,
+                                              random_terrain.settings_from(args), args.reuse)
+    except random_terrain.RT.RunError as exc:
+        return ["## Beyond the paper: random terrain", "", f"**Failed**: {exc}", ""]
+    return lines
 
 
 def vehicle_at_rest(args) -> dict:
