@@ -144,7 +144,9 @@ TEST(CosimReport, SweepCsvHasTheInterfaceColumnsAndQuotesFailures) {
     }
     const auto& set = ride::plugin()->metrics();
     for (std::size_t k = 0; k < set.size(); ++k) {
-        study.metrics.push_back({set[k].name, 0, std::nullopt, k, set[k].count});
+        if (set[k].byDefault) {  // as the sweep preset: absorbed_power_w only on request
+            study.metrics.push_back({set[k].name, 0, std::nullopt, k, set[k].count});
+        }
     }
     const std::vector<StudyPoint> points = {{{3.0, 0.2}, {}}, {{3.5, 0.2}, {}}, {{4.0, 0.2}, {}}};
     Rows rows(3);
