@@ -229,7 +229,7 @@ TEST_F(CosimRideLimit, LinearModelMeetsTheSemiAnalyticLimitSpeed) {
                         "--rms-elevation 0.02 --orifice-mm 3,4 --seeds 2 --threads 2", &log),
               0)
         << log;
-    // Measured: +0.17 % (3 mm) and -1.05 % (4 mm, near the top speed); the bound 3 % covers the
+    // Measured: +0.14 % (3 mm) and -0.87 % (4 mm); the bound 3 % covers the
     // finite record (the harmonics' cross terms over a non-integer number of 40 m periods) and
     // the two seeds.
     const auto rows = readCsv(read("lin/ride-limit.csv"));
@@ -295,6 +295,7 @@ TEST_F(CosimRideLimit, BadInputIsNamed) {
         {"--iso-class ,", "--iso-class: ''"},
         {"--rms-elevation 0.01 --power-limit 0", "--power-limit: 0 W"},
         {"--rms-elevation 0.01 --speed-min 5 --speed-max 4", "--speed-max: 4 m/s must be above"},
+        {"--rms-elevation 0.01 --threads 300", "--threads: '300' is not a thread count"},
     };
     for (const auto& c : cases) {
         std::string log;
@@ -306,7 +307,7 @@ TEST_F(CosimRideLimit, BadInputIsNamed) {
 TEST_F(CosimRideLimit, VehicleLimitSpeedFallsAsRoughnessRises) {
     std::string log;
     // Short runs (8 s, one seed, a coarse tolerance): the trend, not the numbers of the note
-    // (measured 14.4 and 5.1 m/s; about 13 runs, 18 CPU-s).
+    // (measured 14.2 and 5.1 m/s; about 13 runs, 18 CPU-s, 20 s wall).
     ASSERT_EQ(
         rideLimit(quote(COSIM_TEST_RIDE_SSD) + " --fmu-dir " + quote(COSIM_TEST_FMU_DIR), "veh",
                   "--rms-elevation 0.1,0.2 --orifice-mm 3 --seeds 1 --stop-time 8 "

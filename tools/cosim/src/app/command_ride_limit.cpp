@@ -27,16 +27,19 @@ CLI::App* addRideLimitCommand(CLI::App& app, RideLimitOptions& o) {
         "the speed at which the driver's absorbed power reaches a limit (6 W) on random terrain, "
         "per roughness and pre-orifice, over common seeds");
     cmd->add_option("system", o.system, "SYSTEM.ssd or .ssp (default: the built-in vehicle)");
-    auto* rms = cmd->add_option("--rms-elevation", o.rmsElevation,
-                                "rms elevations over the band, m: LIST (a,b,c or START:STOP:STEP)");
-    cmd->add_option("--iso-class", o.isoClass, "ISO 8608 classes, e.g. B,C,D,E (default C,D,E)")
+    auto* rms =
+        cmd->add_option("--rms-elevation", o.rmsElevation,
+                        "rms elevations over the band, m: LIST (a,b,c or START:STOP:STEP; default "
+                        "0.075,0.1,0.15,0.2)");
+    cmd->add_option("--iso-class", o.isoClass,
+                    "ISO 8608 classes, e.g. E,F,G (instead of --rms-elevation)")
         ->excludes(rms);
     cmd->add_option("--orifice-mm", o.orifices, "pre-orifice diameters, mm (default 2,3,4)");
     cmd->add_option("--seeds", o.seeds, "terrain seeds per point, 1 ... 1000 (default 2)");
     cmd->add_option("--first-seed", o.firstSeed, "the first terrain seed (default 1)");
     cmd->add_option("--power-limit", o.powerLimit_W, "absorbed power limit, W (default 6)");
     cmd->add_option("--speed-min", o.speedMin_m_s, "lowest speed of the bracket, m/s (default 2)");
-    cmd->add_option("--speed-max", o.speedMax_m_s, "top speed of the bracket, m/s (default 25)");
+    cmd->add_option("--speed-max", o.speedMax_m_s, "top speed of the bracket, m/s (default 30)");
     cmd->add_option("--speed-tolerance", o.speedTolerance_m_s,
                     "bracket width that ends a search, m/s (default 0.02)");
     cmd->add_option("--threads", o.threads, "worker threads (default: all cores)");
@@ -50,9 +53,14 @@ namespace {
 
 ride::RideLimitRequest request(const RideLimitOptions& o) {
     ride::RideLimitRequest rq;
-    rq.roughness = o.rmsElevation
-                       ? ride::rmsRoughness(parseList(*o.rmsElevation, "--rms-elevation"))
-                       : ride::classRoughness(o.isoClass.value_or("C,D,E"));
+    rq.roughness = o.isoClass
+                       ? ride::classRoughness(*o.isoClass)
+                       : ride::rmsRoughness(parseList(o.rmsElevation.value_or("0.075,0.1,0.15,0.2"),
+                                                      "--rms-elevation"));
+    if (o.threads > kMaxThreads) {
+        throw Error(fmt::format("--threads: '{}' is not a thread count in [0, {}] (0: all cores)",
+                                o.threads, kMaxThreads));
+    }
     rq.orifices_mm = parseList(o.orifices, "--orifice-mm");
     if (o.seeds < 1 || o.seeds > 1000) {
         throw Error(fmt::format("--seeds: {} is not a number of seeds in 1 ... 1000", o.seeds));

@@ -21,7 +21,7 @@ struct RideLimitOptions {
     std::int64_t firstSeed = 1;
     double powerLimit_W = 6.0;
     double speedMin_m_s = 2.0;
-    double speedMax_m_s = 25.0;
+    double speedMax_m_s = 30.0;
     double speedTolerance_m_s = 0.02;
     std::size_t threads = 0;
     std::string outDir = "out/ride-limit";

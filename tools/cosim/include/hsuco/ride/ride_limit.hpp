@@ -32,7 +32,7 @@ struct RideLimitRequest {
     std::vector<double> orifices_mm;
     std::vector<std::int64_t> seeds;  ///< terrainSeed values, 0 … 2³¹ − 1
     double powerLimit_W = 6.0;
-    double speedMin_m_s = 2.0, speedMax_m_s = 25.0;
+    double speedMin_m_s = 2.0, speedMax_m_s = 30.0;
     double speedTolerance_m_s = 0.02;  ///< bracket width that ends a search
     double powerTolerance = 0.002;     ///< |ln(P / limit)| that ends a search (≈ relative)
     int maxIterations = 25;            ///< evaluations after the two bracket ends
