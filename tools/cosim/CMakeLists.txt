@@ -28,6 +28,7 @@ add_library(hsuco STATIC
     src/study/process_workers.cpp
     src/study/cluster.cpp
     src/study/optimize_read.cpp
+    src/study/session.cpp
     src/study/optimize.cpp
     src/study/optimize_report.cpp
     src/study/root.cpp

@@ -330,13 +330,13 @@ void executePoints(const PointPlan& plan, const ExecOptions& options, const std:
 }
 
 std::vector<ResultRow> runPoints(const PointPlan& plan, const ExecOptions& options,
-                                 const ExecResult& onResult) {
+                                 const ExecResult& onResult, Cluster* cluster) {
     std::vector<ResultRow> rows(plan.points.size());
     for (std::size_t i = 0; i < rows.size(); ++i) {
         rows[i].index = i;
         rows[i].error = "interrupted before it started";
     }
-    executePoints(plan, options, std::vector<bool>(plan.points.size(), false), nullptr,
+    executePoints(plan, options, std::vector<bool>(plan.points.size(), false), cluster,
                   [&](const ResultRow& r) {
                       rows[r.index] = r;
                       if (onResult) {

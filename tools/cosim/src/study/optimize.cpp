@@ -16,49 +16,12 @@
 
 #include "hsuco/import/error.hpp"
 #include "hsuco/study/optimize.hpp"
+#include "hsuco/study/session.hpp"
 #include "hsuco/study/writers.hpp"
 
 namespace hsuco {
 
 namespace {
-
-// One evaluation's traffic between the ranks, inside the engine's protocol. Rank 0 starts it
-// with a Note "eval E X..." to each rank and ends it with a Note "end" (the worker's
-// wrapper hands that to the engine as Stop); a worker's messages carry "S<E>|", so that rank 0
-// drops late ones of an earlier evaluation.
-class SessionCluster final : public Cluster {
-  public:
-    SessionCluster(Cluster& real, std::size_t session)
-        : real_(real), prefix_(fmt::format("S{}|", session)) {}
-    int rank() const override { return real_.rank(); }
-    int size() const override { return real_.size(); }
-    void send(int dest, Tag tag, const std::string& data) override {
-        real_.send(dest, tag, real_.rank() == 0 ? data : prefix_ + data);
-    }
-    bool poll(int& source, Tag& tag, std::string& data) override {
-        while (real_.poll(source, tag, data)) {
-            if (real_.rank() != 0) {
-                if (tag == Tag::Note && data == "end") {
-                    tag = Tag::Stop;
-                }
-                return true;
-            }
-            if (data.size() < 2 || data[0] != 'S' || data.find('|') == std::string::npos) {
-                return true;  // from outside any evaluation (a rank that failed to start)
-            }
-            if (data.compare(0, prefix_.size(), prefix_) == 0) {
-                data.erase(0, prefix_.size());
-                return true;
-            }
-        }
-        return false;
-    }
-    void finish() override {}
-
-  private:
-    Cluster& real_;
-    std::string prefix_;
-};
 
 std::string xText(const std::vector<double>& x) {
     std::string s;
@@ -140,9 +103,7 @@ Evaluation Optimizer::evaluate(const std::vector<double>& x, std::size_t evaluat
     if (resumed < n) {
         std::unique_ptr<SessionCluster> session;
         if (cluster_ != nullptr) {
-            for (int r = 1; r < cluster_->size(); ++r) {
-                cluster_->send(r, Tag::Note, fmt::format("eval {} {}", evaluation, xText(x)));
-            }
+            noteRanks(*cluster_, fmt::format("eval {} {}", evaluation, xText(x)));
             session = std::make_unique<SessionCluster>(*cluster_, evaluation);
         }
         executePoints(
@@ -160,8 +121,8 @@ Evaluation Optimizer::evaluate(const std::vector<double>& x, std::size_t evaluat
                     onNote(text);
                 }
             });
-        for (int r = 1; cluster_ != nullptr && r < cluster_->size(); ++r) {
-            cluster_->send(r, Tag::Note, "end");
+        if (cluster_ != nullptr) {
+            noteRanks(*cluster_, "end");
         }
     }
     Evaluation e = combine(evaluation, x, rows);
@@ -355,37 +316,21 @@ OptimizeResult Optimizer::run(Journal* journal,
 }
 
 void Optimizer::serve() const {
-    for (;;) {
-        int source = 0;
-        Tag tag = Tag::Stop;
-        std::string data;
-        if (!cluster_->poll(source, tag, data)) {
-            std::this_thread::sleep_for(std::chrono::milliseconds(2));
-            continue;
-        }
-        if (tag == Tag::Stop || (tag == Tag::Note && data == "done")) {
-            return;
-        }
-        if (tag != Tag::Note || data.rfind("eval ", 0) != 0) {
-            continue;  // late traffic of an evaluation that ended
-        }
-        std::istringstream in(data.substr(5));
-        std::size_t evaluation = 0;
-        in >> evaluation;
-        std::vector<double> x;
-        for (std::string v; in >> v;) {
-            double d = 0.0;
-            std::from_chars(v.data(), v.data() + v.size(), d);  // number()'s text, exactly
-            x.push_back(d);
-        }
-        SessionCluster session(*cluster_, evaluation);
-        executePoints(plan(x, evaluation), exec_, {}, &session, {}, {});
-    }
+    serveSessions(
+        *cluster_, "eval", [this](std::size_t evaluation, std::istream& in, Cluster& batch) {
+            std::vector<double> x;
+            for (std::string v; in >> v;) {
+                double d = 0.0;
+                std::from_chars(v.data(), v.data() + v.size(), d);  // number()'s text, exactly
+                x.push_back(d);
+            }
+            executePoints(plan(x, evaluation), exec_, {}, &batch, {}, {});
+        });
 }
 
 void Optimizer::finish() const {
-    for (int r = 1; cluster_ != nullptr && r < cluster_->size(); ++r) {
-        cluster_->send(r, Tag::Note, "done");
+    if (cluster_ != nullptr) {
+        noteRanks(*cluster_, "done");
     }
 }
 

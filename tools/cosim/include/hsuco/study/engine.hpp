@@ -92,8 +92,9 @@ void executePoints(const PointPlan& plan, const ExecOptions& options, const std:
 /// master closes the socket. Returns the exit code of the worker process.
 int serveWorkerProcess(const PointPlan& plan, const ExecOptions& options, int fd, std::size_t slot);
 
-/// executePoints on this process's threads for every point; the rows in point order.
+/// executePoints for every point on this process's threads and, with a cluster (rank 0: a
+/// SessionCluster whose batch the other ranks serve), the other ranks'; the rows in point order.
 std::vector<ResultRow> runPoints(const PointPlan& plan, const ExecOptions& options,
-                                 const ExecResult& onResult = {});
+                                 const ExecResult& onResult = {}, Cluster* cluster = nullptr);
 
 }  // namespace hsuco
