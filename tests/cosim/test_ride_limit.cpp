@@ -202,11 +202,11 @@ class CosimRideLimit : public ::testing::Test {
              {"binaries/linux64/linear_ride.so", readAll(COSIM_TEST_LINEAR_RIDE_SO), 0100755u}});
         writeText(box_->in("linear.ssd"), kLinearSsd);
     }
-    // hsu-cosim ride-limit SYSTEM --out OUT ARGS; stdout+stderr in *log.
+    // [LAUNCHER] hsu-cosim ride-limit SYSTEM --out OUT ARGS; stdout+stderr in *log.
     int rideLimit(const std::string& system, const std::string& out, const std::string& args,
-                  std::string* log = nullptr) const {
+                  std::string* log = nullptr, const std::string& launcher = "") const {
         const fs::path logFile = box_->root() / (out + ".log");
-        return shellLogged(quote(COSIM_TEST_HSU_COSIM) + " ride-limit " + system +
+        return shellLogged(launcher + quote(COSIM_TEST_HSU_COSIM) + " ride-limit " + system +
                                " --no-plot --out " + quote((box_->root() / out).string()) + " " +
                                args + " > " + quote(logFile.string()) + " 2>&1",
                            logFile, log);
@@ -248,7 +248,9 @@ TEST_F(CosimRideLimit, LinearModelMeetsTheSemiAnalyticLimitSpeed) {
     }
 }
 
-TEST_F(CosimRideLimit, OneAndTwoThreadsWriteIdenticalFiles) {
+// The rounds' rows come back in point order on any layout: 1 thread, 2 threads and (when built
+// with MPI) 2 ranks of 1 thread each, rank 0 dispatching to rank 1, write the same files.
+TEST_F(CosimRideLimit, OneAndTwoThreadsAndTwoRanksWriteIdenticalFiles) {
     const std::string args = "--rms-elevation 0.015,0.02 --orifice-mm 3 --seeds 2 --stop-time 14";
     std::string log;
     ASSERT_EQ(rideLimit(linear(), "t1", args + " --threads 1", &log), 0) << log;
@@ -264,6 +266,19 @@ TEST_F(CosimRideLimit, OneAndTwoThreadsWriteIdenticalFiles) {
         }
         EXPECT_EQ(count, 2u) << seed << "\n" << json;
     }
+    if (std::string(COSIM_TEST_MPIEXEC).empty()) {
+        GTEST_SKIP() << "built without MPI (HSU_WITH_MPI=OFF or libopenmpi-dev missing)";
+    }
+    setenv("TMPDIR", "/tmp", 1);  // mpirun's session folder: a plain one
+    setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
+    setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
+    ASSERT_EQ(rideLimit(linear(), "m2", args + " --threads 1", &log,
+                        quote(COSIM_TEST_MPIEXEC) + " --oversubscribe -n 2 "),
+              0)
+        << log;
+    EXPECT_EQ(read("m2/ride-limit.csv"), read("t1/ride-limit.csv"));
+    EXPECT_EQ(read("m2/ride-limit.json"), read("t1/ride-limit.json"));
+    EXPECT_NE(read("m2/run.json").find("\"ranks\": 2"), std::string::npos) << read("m2/run.json");
 }
 
 TEST_F(CosimRideLimit, NoBracketIsAStatusAndTheOthersFinish) {

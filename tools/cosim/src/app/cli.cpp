@@ -103,7 +103,7 @@ void addOptimize(CLI::App& app, Commands& c) {
     c.optimizeCmd = cmd;
 }
 
-// sweep, study or optimize, alone or as one rank of an MPI job.
+// sweep, study, optimize or ride-limit, alone or as one rank of an MPI job.
 int runStudyCommand(const Commands& c, Console io) {
     std::unique_ptr<Cluster> cluster = io.workerSlot ? nullptr : Cluster::fromEnvironment();
     if (cluster == nullptr && !io.workerSlot && !Cluster::available() &&
@@ -117,6 +117,9 @@ int runStudyCommand(const Commands& c, Console io) {
         io.cluster = nullptr;  // a worker process of a rank: the rank talks to the others
     }
     auto command = [&] {
+        if (*c.rideLimitCmd) {
+            return commandRideLimit(c.rideLimit, io);
+        }
         if (*c.optimizeCmd) {
             return commandOptimize(c.optimize, io);
         }
@@ -210,14 +213,7 @@ int runCli(int argc, char** argv, std::FILE* out, std::FILE* err) {
         if (*c.terrainCmd) {
             return commandTerrain(c.terrain, io);
         }
-        if (*c.rideLimitCmd) {
-            if (std::getenv("OMPI_COMM_WORLD_SIZE") != nullptr ||
-                std::getenv("PMI_SIZE") != nullptr) {
-                throw Error("ride-limit runs on the threads of one process; run it without mpirun");
-            }
-            return commandRideLimit(c.rideLimit, io);
-        }
-        if (*c.sweepCmd || *c.studyCmd || *c.optimizeCmd) {
+        if (*c.sweepCmd || *c.studyCmd || *c.optimizeCmd || *c.rideLimitCmd) {
             return runStudyCommand(c, io);
         }
     } catch (const std::exception& e) {

@@ -116,9 +116,6 @@ std::string table(const ride::RideLimitRequest& rq, const ride::RideLimitResult&
 }  // namespace
 
 int commandRideLimit(const RideLimitOptions& o, const Console& io) {
-    if (io.cluster != nullptr) {
-        throw Error("ride-limit runs on the threads of one process; MPI ranks are not supported");
-    }
     const ride::RideLimitRequest rq = request(o);
     const Installation inst = Installation::detect();
     const fs::path file = o.system ? fs::path(*o.system) : inst.rideSsd;
@@ -133,16 +130,23 @@ int commandRideLimit(const RideLimitOptions& o, const Console& io) {
     base.plugin = ride::plugin();
     base.settings = o.common.settings(1);
     const auto common = expandSets(loaded.structure, cache, o.common.sets);
+    ExecOptions eo;
+    eo.threads = o.threads != 0          ? o.threads
+                 : io.cluster != nullptr ? 1
+                                         : std::max(1u, std::thread::hardware_concurrency());
+    eo.timeoutOption = "--point-timeout";
+    if (io.cluster != nullptr && io.cluster->rank() != 0) {
+        ride::serveRideLimit(rq, targets, base, common, eo, *io.cluster);
+        return 0;  // rank 0 writes the files
+    }
     const fs::path dir(o.outDir);
     StudyRunOptions ro;
     ro.outDir = o.outDir;
     ro.overwrite = true;
     prepareStudyOutput(ro, {"ride-limit.csv", "ride-limit.json", "run.json", "ride-limit.png"});
-    ExecOptions eo;
-    eo.threads = o.threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : o.threads;
-    eo.timeoutOption = "--point-timeout";
     const auto started = Clock::now();
-    const auto r = ride::runRideLimit(rq, targets, base, common, eo, progressPrinter(io.err));
+    const auto r =
+        ride::runRideLimit(rq, targets, base, common, eo, progressPrinter(io.err), io.cluster);
     const double wall = std::chrono::duration<double>(Clock::now() - started).count();
     writeTextFile(dir / "ride-limit.csv", ride::rideLimitCsv(rq, r));
     writeTextFile(dir / "ride-limit.json", ride::rideLimitJson(rq, r));
@@ -151,6 +155,7 @@ int commandRideLimit(const RideLimitOptions& o, const Console& io) {
     j.key("command").value("ride-limit");
     j.key("system").value(fs::absolute(file).string());
     j.key("threads").value(eo.threads);
+    j.key("ranks").value(io.cluster != nullptr ? io.cluster->size() : 1);
     j.key("runs").value(r.runs);
     j.key("wall_time_s").value(wall);
     writeAlgorithmJson(j, base.settings);

@@ -4,8 +4,10 @@
 
 #include <algorithm>
 #include <cctype>
+#include <charconv>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -13,6 +15,7 @@
 #include "hsuco/import/error.hpp"
 #include "hsuco/ride/columns.hpp"
 #include "hsuco/study/root.hpp"
+#include "hsuco/study/session.hpp"
 #include "hsuco/study/writers.hpp"
 #include "vehicle/road_profile.hpp"
 
@@ -179,9 +182,15 @@ struct Open {
     bool done = false;
 };
 
+// One run of a round: a search's roughness, setting and seed (indices) at a speed.
+struct RoundPoint {
+    std::size_t roughness = 0, orifice = 0, seed = 0;
+    double speed_m_s = 0.0;
+};
+
 std::vector<Assignment> searchAssignments(const RideLimitRequest& rq, const RideLimitTargets& t,
                                           const std::vector<Assignment>& common,
-                                          const LimitSearch& s, double speed_m_s) {
+                                          const RoundPoint& s) {
     std::vector<Assignment> a = common;
     const auto set = [&](const std::vector<std::string>& components, const char* variable,
                          const std::string& value) {
@@ -199,8 +208,51 @@ std::vector<Assignment> searchAssignments(const RideLimitRequest& rq, const Ride
     }
     set(t.seed, kSeedVariable, std::to_string(rq.seeds[s.seed]));
     set(t.orifice, kPreOrificeVariable, number(rq.orifices_mm[s.orifice] * 1e-3));
-    set(t.speed, kSpeedVariable, number(speed_m_s));
+    set(t.speed, kSpeedVariable, number(s.speed_m_s));
     return a;
+}
+
+PointPlan roundPlan(const RideLimitRequest& rq, const RideLimitTargets& targets,
+                    const PointPlan& base, const std::vector<Assignment>& common,
+                    const std::vector<RoundPoint>& points, std::size_t round) {
+    PointPlan plan = base;
+    plan.metrics = targets.metrics.metrics;
+    for (const auto& p : points) {
+        plan.points.push_back(searchAssignments(rq, targets, common, p));
+    }
+    plan.fingerprint =
+        fmt::format("{}ride-limit round {}: {} runs\n", base.fingerprint, round, points.size());
+    return plan;
+}
+
+// The Note that starts round R on the other ranks: "round R" and "roughness,orifice,seed,speed"
+// per run (the speed as number()'s shortest text, read back exactly).
+std::string roundNote(std::size_t round, const std::vector<RoundPoint>& points) {
+    std::string s = fmt::format("round {}", round);
+    for (const auto& p : points) {
+        s += fmt::format(" {},{},{},{}", p.roughness, p.orifice, p.seed, number(p.speed_m_s));
+    }
+    return s;
+}
+
+std::vector<RoundPoint> readRoundNote(std::istream& in) {
+    std::vector<RoundPoint> points;
+    for (std::string item; in >> item;) {
+        RoundPoint p;
+        char comma = 0;
+        std::istringstream fields(item);
+        fields >> p.roughness >> comma >> p.orifice >> comma >> p.seed >> comma;
+        const std::string speed = item.substr(item.rfind(',') + 1);
+        std::from_chars(speed.data(), speed.data() + speed.size(), p.speed_m_s);
+        points.push_back(p);
+    }
+    return points;
+}
+
+ExecOptions roundExec(const ExecOptions& exec, std::size_t points) {
+    ExecOptions eo = exec;
+    eo.threads = std::max<std::size_t>(1, std::min(exec.threads, points));
+    return eo;
 }
 
 // The search runs in x = ln U on f = ln(P / limit): P grows about as a power of U, so f(x) is
@@ -303,11 +355,23 @@ void summarise(const RideLimitRequest& rq, RideLimitRow& row) {
     }
 }
 
+// Every search of `result`'s rows, open (the pointers into `result`, which must not move).
+std::vector<Open> openSearches(RideLimitResult& result) {
+    std::vector<Open> open;
+    for (auto& row : result.rows) {
+        for (auto& s : row.seeds) {
+            open.push_back({&s, std::nullopt, std::nullopt, std::nullopt, {}, false});
+        }
+    }
+    return open;
+}
+
 }  // namespace
 
 RideLimitResult runRideLimit(const RideLimitRequest& rq, const RideLimitTargets& targets,
                              const PointPlan& base, const std::vector<Assignment>& common,
-                             const ExecOptions& exec, const RideLimitProgress& progress) {
+                             const ExecOptions& exec, const RideLimitProgress& progress,
+                             Cluster* cluster) {
     rq.validate();
     RideLimitResult result;
     for (std::size_t r = 0; r < rq.roughness.size(); ++r) {
@@ -319,44 +383,45 @@ RideLimitResult runRideLimit(const RideLimitRequest& rq, const RideLimitTargets&
             result.rows.push_back(std::move(row));
         }
     }
-    std::vector<Open> open;
-    for (auto& row : result.rows) {
-        for (auto& s : row.seeds) {
-            open.push_back({&s, std::nullopt, std::nullopt, std::nullopt, {}, false});
-        }
-    }
+    std::vector<Open> open = openSearches(result);
     const std::atomic<bool>* cancel = base.settings.algorithm.cancel;
     for (;;) {
-        PointPlan plan = base;
-        plan.metrics = targets.metrics.metrics;
         struct Slot {
             std::size_t open;
-            double speed;
             bool lowEnd;
         };
         std::vector<Slot> slots;
+        std::vector<RoundPoint> points;
         for (std::size_t i = 0; i < open.size(); ++i) {
-            Open& o = open[i];
+            const Open& o = open[i];
+            const LimitSearch& s = *o.search;
+            const auto add = [&](double speed_m_s, bool lowEnd) {
+                slots.push_back({i, lowEnd});
+                points.push_back({s.roughness, s.orifice, s.seed, speed_m_s});
+            };
             if (o.done) {
                 continue;
             }
             if (!o.illinois) {  // round 0: both ends
-                slots.push_back({i, rq.speedMin_m_s, true});
-                slots.push_back({i, rq.speedMax_m_s, false});
+                add(rq.speedMin_m_s, true);
+                add(rq.speedMax_m_s, false);
             } else {
-                slots.push_back({i, std::exp(o.illinois->next()), false});
+                add(std::exp(o.illinois->next()), false);
             }
         }
         if (slots.empty()) {
             break;
         }
-        for (const auto& s : slots) {
-            plan.points.push_back(
-                searchAssignments(rq, targets, common, *open[s.open].search, s.speed));
+        const PointPlan plan = roundPlan(rq, targets, base, common, points, result.rounds);
+        std::unique_ptr<SessionCluster> session;
+        if (cluster != nullptr) {
+            noteRanks(*cluster, roundNote(result.rounds, points));
+            session = std::make_unique<SessionCluster>(*cluster, result.rounds);
         }
-        ExecOptions eo = exec;
-        eo.threads = std::max<std::size_t>(1, std::min(exec.threads, slots.size()));
-        const std::vector<ResultRow> rows = runPoints(plan, eo);
+        const auto rows = runPoints(plan, roundExec(exec, points.size()), {}, session.get());
+        if (cluster != nullptr) {
+            noteRanks(*cluster, "end");
+        }
         result.runs += rows.size();
         ++result.rounds;
         if (cancel != nullptr && cancel->load()) {
@@ -364,7 +429,7 @@ RideLimitResult runRideLimit(const RideLimitRequest& rq, const RideLimitTargets&
             break;
         }
         for (std::size_t k = 0; k < slots.size(); ++k) {
-            record(rq, open[slots[k].open], slots[k].speed, rows[k], slots[k].lowEnd);
+            record(rq, open[slots[k].open], points[k].speed_m_s, rows[k], slots[k].lowEnd);
         }
         std::size_t done = 0;
         for (const auto& o : open) {
@@ -374,10 +439,23 @@ RideLimitResult runRideLimit(const RideLimitRequest& rq, const RideLimitTargets&
             progress(result.runs, done, open.size());
         }
     }
+    if (cluster != nullptr) {
+        noteRanks(*cluster, "done");
+    }
     for (auto& row : result.rows) {
         summarise(rq, row);
     }
     return result;
+}
+
+void serveRideLimit(const RideLimitRequest& rq, const RideLimitTargets& targets,
+                    const PointPlan& base, const std::vector<Assignment>& common,
+                    const ExecOptions& exec, Cluster& cluster) {
+    serveSessions(cluster, "round", [&](std::size_t round, std::istream& in, Cluster& batch) {
+        const auto points = readRoundNote(in);
+        executePoints(roundPlan(rq, targets, base, common, points, round),
+                      roundExec(exec, points.size()), {}, &batch, {}, {});
+    });
 }
 
 }  // namespace hsuco::ride

@@ -81,11 +81,19 @@ using RideLimitProgress = std::function<void(std::size_t runs, std::size_t done,
 
 /// The searches in lockstep: round 0 runs both ends of every bracket, each later round one
 /// Illinois step of every open search, as one batch through runPoints (rows in point order:
-/// the same result on any number of threads). `base`: structure, cache, sink, plugin,
-/// settings; `common`: assignments before the search's own.
+/// the same result on any number of threads and ranks). `base`: structure, cache, sink,
+/// plugin, settings; `common`: assignments before the search's own. `cluster` (rank 0 of an
+/// MPI job, or null): each round's runs also go to the other ranks, which serveRideLimit.
 RideLimitResult runRideLimit(const RideLimitRequest& request, const RideLimitTargets& targets,
                              const PointPlan& base, const std::vector<Assignment>& common,
-                             const ExecOptions& exec, const RideLimitProgress& progress);
+                             const ExecOptions& exec, const RideLimitProgress& progress,
+                             Cluster* cluster = nullptr);
+
+/// A worker rank of ride-limit: runs the rounds rank 0's runRideLimit sends (the same request,
+/// targets, plan and common assignments, built from the same command line) until it is done.
+void serveRideLimit(const RideLimitRequest& request, const RideLimitTargets& targets,
+                    const PointPlan& base, const std::vector<Assignment>& common,
+                    const ExecOptions& exec, Cluster& cluster);
 
 /// ride-limit.csv (one row per roughness x setting) and ride-limit.json (the request, every
 /// search, the rows); nothing that depends on threads or time.
