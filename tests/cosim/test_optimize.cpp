@@ -30,38 +30,15 @@ std::string analyticXml() {
                                {"seed", "3", "-1"},
                                {"noise", "4", "0.2"}};
     for (const auto& p : params) {
-        vars += fmt::format(
-            "    <ScalarVariable name=\"{}\" valueReference=\"{}\" causality=\"parameter\" "
-            "variability=\"fixed\"><Real start=\"{}\"/></ScalarVariable>\n",
-            p[0], p[1], p[2]);
+        vars += realParameterXml(p[0], std::stoi(p[1]), p[2]);
     }
     for (const auto& [name, vr] : {std::pair{"f", 5}, std::pair{"g", 6}}) {
-        vars += fmt::format(
-            "    <ScalarVariable name=\"{}\" valueReference=\"{}\" causality=\"output\" "
-            "variability=\"continuous\" initial=\"calculated\"><Real/></ScalarVariable>\n",
-            name, vr);
+        vars += realOutputXml(name, vr);
     }
-    return "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
-           "<fmiModelDescription fmiVersion=\"2.0\" modelName=\"analytic\" "
-           "guid=\"{6d1f4a0c-analytic-0001}\" generationTool=\"cosim tests\">\n"
-           "  <CoSimulation modelIdentifier=\"analytic\" "
-           "canHandleVariableCommunicationStepSize=\"true\"/>\n"
-           "  <DefaultExperiment startTime=\"0\" stopTime=\"0.005\" stepSize=\"0.001\"/>\n"
-           "  <ModelVariables>\n" +
-           vars + "  </ModelVariables>\n  <ModelStructure/>\n</fmiModelDescription>\n";
+    return testModelDescription("analytic", "{6d1f4a0c-analytic-0001}", "0.005", vars);
 }
 
-const char* kSsd = R"(<?xml version="1.0" encoding="UTF-8"?>
-<ssd:SystemStructureDescription version="1.0" name="analytic"
-    xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription">
-  <ssd:System name="analytic">
-    <ssd:Elements>
-      <ssd:Component name="analytic" source="analytic.fmu"/>
-    </ssd:Elements>
-  </ssd:System>
-  <ssd:DefaultExperiment startTime="0" stopTime="0.005"/>
-</ssd:SystemStructureDescription>
-)";
+const std::string kSsd = oneComponentSsd("analytic", "analytic", "analytic.fmu", "0.005");
 
 // Two variables x, y over [-2, 3] x [-2, 3] from (-1, 2).
 std::string analyticStudy(const std::string& optimize, const std::string& extra = "") {

@@ -132,42 +132,19 @@ std::string linearRideXml() {
                           {"dampingRatioAt3mm", 8, "0.3"}};
     std::string vars;
     for (const auto& p : params) {
-        vars += fmt::format(
-            "    <ScalarVariable name=\"{}\" valueReference=\"{}\" causality=\"parameter\" "
-            "variability=\"fixed\"><Real start=\"{}\"/></ScalarVariable>\n",
-            p.name, p.vr, p.start);
+        vars += realParameterXml(p.name, p.vr, p.start);
     }
     const Var outputs[] = {{"driverAbsorbedPower", 9, ""},
                            {"driverWeightedRms", 10, ""},
                            {"driverVdv", 11, ""},
                            {"driverAcceleration", 12, ""}};
     for (const auto& o : outputs) {
-        vars += fmt::format(
-            "    <ScalarVariable name=\"{}\" valueReference=\"{}\" causality=\"output\" "
-            "variability=\"continuous\" initial=\"calculated\"><Real/></ScalarVariable>\n",
-            o.name, o.vr);
+        vars += realOutputXml(o.name, o.vr);
     }
-    return "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
-           "<fmiModelDescription fmiVersion=\"2.0\" modelName=\"linear_ride\" "
-           "guid=\"{6d1f4a0c-linear-ride-0001}\" generationTool=\"cosim tests\">\n"
-           "  <CoSimulation modelIdentifier=\"linear_ride\" "
-           "canHandleVariableCommunicationStepSize=\"true\"/>\n"
-           "  <DefaultExperiment startTime=\"0\" stopTime=\"44\" stepSize=\"0.001\"/>\n"
-           "  <ModelVariables>\n" +
-           vars + "  </ModelVariables>\n  <ModelStructure/>\n</fmiModelDescription>\n";
+    return testModelDescription("linear_ride", "{6d1f4a0c-linear-ride-0001}", "44", vars);
 }
 
-const char* kLinearSsd = R"(<?xml version="1.0" encoding="UTF-8"?>
-<ssd:SystemStructureDescription version="1.0" name="linear-ride"
-    xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription">
-  <ssd:System name="linear-ride">
-    <ssd:Elements>
-      <ssd:Component name="car" source="linear_ride.fmu"/>
-    </ssd:Elements>
-  </ssd:System>
-  <ssd:DefaultExperiment startTime="0" stopTime="44"/>
-</ssd:SystemStructureDescription>
-)";
+const std::string kLinearSsd = oneComponentSsd("linear-ride", "car", "linear_ride.fmu", "44");
 
 // ride-limit.csv as rows of named cells.
 std::vector<std::map<std::string, std::string>> readCsv(const std::string& text) {

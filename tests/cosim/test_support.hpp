@@ -82,6 +82,49 @@ inline int cli(std::vector<std::string> args, std::string* out = nullptr,
     return rc;
 }
 
+// The modelDescription.xml and one-component SSD of a test FMU written in a test (the analytic
+// FMU of test_optimize, the linear ride of test_ride_limit): Real parameter and output lines,
+// the description around them, and a system holding only that FMU.
+inline std::string realParameterXml(const std::string& name, int vr, const std::string& start) {
+    return "    <ScalarVariable name=\"" + name + "\" valueReference=\"" + std::to_string(vr) +
+           "\" causality=\"parameter\" variability=\"fixed\"><Real start=\"" + start +
+           "\"/></ScalarVariable>\n";
+}
+
+inline std::string realOutputXml(const std::string& name, int vr) {
+    return "    <ScalarVariable name=\"" + name + "\" valueReference=\"" + std::to_string(vr) +
+           "\" causality=\"output\" variability=\"continuous\" "
+           "initial=\"calculated\"><Real/></ScalarVariable>\n";
+}
+
+inline std::string testModelDescription(const std::string& model, const std::string& guid,
+                                        const std::string& stopTime, const std::string& vars) {
+    return "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+           "<fmiModelDescription fmiVersion=\"2.0\" modelName=\"" +
+           model + "\" guid=\"" + guid +
+           "\" generationTool=\"cosim tests\">\n"
+           "  <CoSimulation modelIdentifier=\"" +
+           model +
+           "\" canHandleVariableCommunicationStepSize=\"true\"/>\n"
+           "  <DefaultExperiment startTime=\"0\" stopTime=\"" +
+           stopTime + "\" stepSize=\"0.001\"/>\n  <ModelVariables>\n" + vars +
+           "  </ModelVariables>\n  <ModelStructure/>\n</fmiModelDescription>\n";
+}
+
+inline std::string oneComponentSsd(const std::string& system, const std::string& component,
+                                   const std::string& fmuFile, const std::string& stopTime) {
+    return "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+           "<ssd:SystemStructureDescription version=\"1.0\" name=\"" +
+           system +
+           "\"\n    xmlns:ssd=\"http://ssp-standard.org/SSP1/SystemStructureDescription\">\n"
+           "  <ssd:System name=\"" +
+           system + "\">\n    <ssd:Elements>\n      <ssd:Component name=\"" + component +
+           "\" source=\"" + fmuFile +
+           "\"/>\n    </ssd:Elements>\n  </ssd:System>\n"
+           "  <ssd:DefaultExperiment startTime=\"0\" stopTime=\"" +
+           stopTime + "\"/>\n</ssd:SystemStructureDescription>\n";
+}
+
 // `s` in single quotes for /bin/sh.
 inline std::string quote(const std::string& s) {
     std::string out = "'";
